@@ -1,0 +1,39 @@
+# kelp: flexible coastal vegetation under waves (SPH fluid + IDA multibody stems).
+cmake_minimum_required(VERSION 3.18)
+project(kelp VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(KELP_WERROR "Treat compiler warnings as errors" ON)
+add_library(kelp_warnings INTERFACE)
+target_compile_options(kelp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                               -Wno-sign-conversion $<$<BOOL:${KELP_WERROR}>:-Werror>)
+
+# Dependencies: Debian packages only (see README).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(GTest REQUIRED)
+
+# Post-processing runs on Debian's own python3 (numpy, matplotlib, h5py from apt).
+set(KELP_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python with numpy, matplotlib and h5py")
+
+add_subdirectory(multibody)
+add_subdirectory(casefile)
+add_subdirectory(io)
+add_subdirectory(sph)
+add_subdirectory(tools)
+add_subdirectory(bench)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

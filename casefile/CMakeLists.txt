@@ -1,0 +1,13 @@
+# kelp_casefile: schema-driven XML case parser (tinyxml2), --set overrides, format docs.
+add_library(kelp_casefile
+  schema.cpp
+  parser.cpp
+  reference.cpp
+)
+target_include_directories(kelp_casefile PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kelp_casefile PUBLIC kelp_multibody Eigen3::Eigen PRIVATE kelp_warnings tinyxml2::tinyxml2)
+
+# Prints the format reference generated from the schema: regenerate docs/FORMAT.md with
+#   build/casefile/kelp-format-reference > docs/FORMAT.md
+add_executable(kelp-format-reference format_reference_main.cpp)
+target_link_libraries(kelp-format-reference PRIVATE kelp_casefile kelp_warnings)

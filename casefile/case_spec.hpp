@@ -1,0 +1,76 @@
+// The validated, typed description of one kelp case, produced by the XML parser
+// (casefile/parser.hpp) and consumed by the run driver. Plain data: no XML in here.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "multibody/rod.hpp"
+
+namespace kelp::casefile {
+
+// Uniform line load on a stem, dead load (fixed world direction) [N/m].
+struct LineLoadSpec {
+  double q = 0.0;                                         // magnitude [N/m]
+  Eigen::Vector3d direction = -Eigen::Vector3d::UnitZ();  // unit vector
+};
+
+// Point force at the stem tip, dead load [N].
+struct TipLoadSpec {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+};
+
+// Initial velocity field of a stem at t = 0.
+struct InitialVelocitySpec {
+  enum class Shape { FirstMode };  // v(x) = v_tip * phi1(x)/phi1(L)
+  Shape shape = Shape::FirstMode;
+  double tip_speed = 0.0;                                // v_tip [m/s]
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  // unit, normal to the stem
+};
+
+struct StemCaseSpec {
+  mb::RodSpec rod;
+  std::optional<LineLoadSpec> line_load;
+  std::optional<TipLoadSpec> tip_load;
+  std::optional<InitialVelocitySpec> initial_velocity;
+  int line = 0;  // line of the <stem> element in the case file
+};
+
+struct GravitySpec {
+  Eigen::Vector3d acceleration = Eigen::Vector3d(0, 0, -9.81);  // [m/s^2]
+};
+
+// Buoyancy of a fully submerged stem: -rho_fluid * V * g on every segment.
+struct BuoyancySpec {
+  double fluid_density = 1000.0;  // [kg/m^3]
+};
+
+struct SolverSpec {
+  double rtol = 1e-8;       // IDA relative tolerance [-]
+  double atol = 1e-11;      // IDA absolute tolerance on positions [m] (scaled for others)
+  int max_order = 5;        // BDF order cap, 1..5
+  long max_steps = 500000;  // IDA steps allowed per output interval
+};
+
+struct RunSpec {
+  enum class Mode { Dynamic, Static };
+  Mode mode = Mode::Dynamic;
+  double end_time = 0.0;            // [s] dynamic: duration; static: give-up time
+  double output_interval = 0.0;     // [s]
+  double static_tolerance = 1e-10;  // static: converged when max speed * T1 < tol * L
+};
+
+struct CaseSpec {
+  std::string file;  // path of the case file (for messages)
+  std::string name;  // case name
+  std::optional<GravitySpec> gravity;
+  std::optional<BuoyancySpec> buoyancy;
+  SolverSpec solver;
+  RunSpec run;
+  std::vector<StemCaseSpec> stems;
+};
+
+}  // namespace kelp::casefile

@@ -1,0 +1,789 @@
+// Case-file parser: tinyxml2 DOM -> --set overrides -> schema validation -> CaseSpec.
+// Validation is driven by the schema table; the builder at the end only maps validated,
+// typed values onto the CaseSpec fields.
+#include "casefile/parser.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <utility>
+#include <variant>
+
+#include <tinyxml2.h>
+
+#include "casefile/schema.hpp"
+
+namespace kelp::casefile {
+
+namespace {
+
+using tinyxml2::XMLAttribute;
+using tinyxml2::XMLDocument;
+using tinyxml2::XMLElement;
+using tinyxml2::XMLNode;
+
+using Value = std::variant<double, long, Eigen::Vector3d, std::string>;
+
+std::string trim(const std::string& s) {
+  const char* ws = " \t\r\n";
+  const std::size_t b = s.find_first_not_of(ws);
+  if (b == std::string::npos)
+    return "";
+  const std::size_t e = s.find_last_not_of(ws);
+  return s.substr(b, e - b + 1);
+}
+
+std::string join(const std::vector<std::string>& items, const std::string& sep = ", ") {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i)
+    out += (i ? sep : "") + items[i];
+  return out;
+}
+
+std::string angle(const std::string& name) {
+  return "<" + name + ">";
+}
+
+std::vector<std::string> attr_names(const ElementDef& def) {
+  std::vector<std::string> out;
+  for (const AttrDef& a : def.attrs)
+    out.push_back(a.name);
+  return out;
+}
+
+std::vector<std::string> child_names(const ElementDef& def) {
+  std::vector<std::string> out;
+  for (const ElementDef* c : children_of(def))
+    out.push_back(c->name);
+  return out;
+}
+
+std::vector<std::string> all_element_names() {
+  std::vector<std::string> out;
+  for (const ElementDef& e : schema())
+    out.push_back(e.name);
+  return out;
+}
+
+bool is_valid_name(const std::string& s) {
+  if (s.empty())
+    return false;
+  for (char c : s) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+    if (!ok)
+      return false;
+  }
+  return true;
+}
+
+// --- value parsing -------------------------------------------------------------------------
+
+// Parses one real with full consumption. Returns "" on success, else the problem.
+std::string parse_real_token(const std::string& token, double& out) {
+  if (token.empty())
+    return "is empty";
+  if (token.find_first_of("xX") != std::string::npos)
+    return "is not a number";
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(token.c_str(), &end);
+  if (end == token.c_str() || *end != '\0')
+    return "is not a number";
+  if (!std::isfinite(v))
+    return "is not a finite number";
+  out = v;
+  return "";
+}
+
+bool in_range(const Range& r, double v) {
+  if (r.has_min && (r.min_open ? !(v > r.min) : !(v >= r.min)))
+    return false;
+  if (r.has_max && (r.max_open ? !(v < r.max) : !(v <= r.max)))
+    return false;
+  return true;
+}
+
+// Parses `raw` as attribute `def`. Returns "" on success, else the problem
+// ("is not a number", "is out of range", ...), to be completed with "; allowed: ...".
+std::string parse_value(const AttrDef& def, const std::string& raw, Value& out) {
+  const std::string s = trim(raw);
+  switch (def.type) {
+    case AttrType::Real: {
+      double v = 0.0;
+      const std::string problem = parse_real_token(s, v);
+      if (!problem.empty())
+        return problem;
+      if (!in_range(def.range, v))
+        return "is out of range";
+      out = v;
+      return "";
+    }
+    case AttrType::Integer: {
+      if (s.empty())
+        return "is empty";
+      errno = 0;
+      char* end = nullptr;
+      const long v = std::strtol(s.c_str(), &end, 10);
+      if (end == s.c_str() || *end != '\0') {
+        double dummy = 0.0;
+        return parse_real_token(s, dummy).empty() ? "is not an integer" : "is not a number";
+      }
+      if (errno == ERANGE || !in_range(def.range, static_cast<double>(v))) {
+        return "is out of range";
+      }
+      out = v;
+      return "";
+    }
+    case AttrType::Vector3: {
+      std::istringstream in(s);
+      std::vector<std::string> tokens;
+      std::string t;
+      while (in >> t)
+        tokens.push_back(t);
+      if (tokens.size() != 3) {
+        return "has " + std::to_string(tokens.size()) + " component" +
+               (tokens.size() == 1 ? "" : "s") + " (3 needed)";
+      }
+      Eigen::Vector3d v;
+      for (int i = 0; i < 3; ++i) {
+        double c = 0.0;
+        const std::string problem = parse_real_token(tokens[static_cast<std::size_t>(i)], c);
+        if (!problem.empty()) {
+          return "has component " + std::to_string(i + 1) + " '" +
+                 tokens[static_cast<std::size_t>(i)] + "' that " + problem;
+        }
+        v[i] = c;
+      }
+      if (def.nonzero && v.norm() == 0.0)
+        return "is the zero vector";
+      if (def.normalise)
+        v.normalize();
+      out = v;
+      return "";
+    }
+    case AttrType::Word: {
+      for (const std::string& w : def.words) {
+        if (w == s) {
+          out = s;
+          return "";
+        }
+      }
+      const std::string guess = closest_name(s, def.words);
+      return "is not a known option" +
+             (guess.empty() ? std::string() : " (did you mean '" + guess + "'?)");
+    }
+    case AttrType::Name:
+      if (!is_valid_name(s))
+        return "is not a valid name";
+      out = s;
+      return "";
+    case AttrType::Text:
+      out = raw;
+      return "";
+  }
+  return "has an unknown type";
+}
+
+// --- overrides bookkeeping -----------------------------------------------------------------
+
+struct Provenance {
+  std::map<std::pair<const XMLElement*, std::string>, std::string> attr_set;  // -> KEY=VALUE
+  std::map<const XMLElement*, std::string> created;  // element created by this KEY=VALUE
+};
+
+int element_line(const XMLElement* e) {
+  for (const XMLNode* n = e; n != nullptr; n = n->Parent()) {
+    if (n->GetLineNum() > 0)
+      return n->GetLineNum();
+  }
+  return 0;
+}
+
+std::string element_tag(const XMLElement* e) {
+  std::string tag = "<" + std::string(e->Name());
+  const char* name = e->Attribute("name");
+  if (name != nullptr && (std::string(e->Name()) == "stem" || std::string(e->Name()) == "kelp")) {
+    tag += " name=\"" + std::string(name) + "\"";
+  }
+  return tag + ">";
+}
+
+// "<stem name="s1">", "<line_load> in <stem name="s1">".
+std::string element_label(const XMLElement* e, const Provenance& prov) {
+  std::string label = element_tag(e);
+  const XMLElement* parent = e->Parent() ? e->Parent()->ToElement() : nullptr;
+  if (parent != nullptr && parent->Parent() != nullptr && parent->Parent()->ToElement()) {
+    label += " in " + element_tag(parent);
+  }
+  const auto it = prov.created.find(e);
+  if (it != prov.created.end())
+    label += " (created by --set " + it->second + ")";
+  return label;
+}
+
+// --- validation ----------------------------------------------------------------------------
+
+struct Node {
+  const ElementDef* def = nullptr;
+  const XMLElement* xml = nullptr;
+  const Node* parent = nullptr;
+  int line = 0;
+  std::map<std::string, Value> values;     // given or defaulted
+  std::map<std::string, std::string> raw;  // given text
+  std::vector<std::unique_ptr<Node>> children;
+
+  bool given(const std::string& a) const { return raw.count(a) != 0; }
+};
+
+class Validator {
+ public:
+  Validator(std::string file, const Provenance& prov) : file_(std::move(file)), prov_(prov) {}
+
+  [[noreturn]] void fail(int line, const std::string& label, const std::string& msg) const {
+    std::string prefix = file_;
+    if (line > 0)
+      prefix += ":" + std::to_string(line);
+    throw CaseError(prefix + ": " + (label.empty() ? "" : label + ": ") + msg);
+  }
+
+  // "attribute 'segments' = '0' (from --set stem.segments=0)"
+  std::string attr_quote(const Node& n, const std::string& attr) const {
+    std::string q = "attribute '" + attr + "' = '" + n.raw.at(attr) + "'";
+    const auto it = prov_.attr_set.find({n.xml, attr});
+    if (it != prov_.attr_set.end())
+      q += " (from --set " + it->second + ")";
+    return q;
+  }
+
+  std::unique_ptr<Node> validate(const ElementDef& def, const XMLElement* xml, const Node* parent) {
+    auto node = std::make_unique<Node>();
+    node->def = &def;
+    node->xml = xml;
+    node->parent = parent;
+    node->line = element_line(xml);
+    const std::string label = element_label(xml, prov_);
+
+    // Unknown attributes.
+    for (const XMLAttribute* a = xml->FirstAttribute(); a != nullptr; a = a->Next()) {
+      if (def.find_attr(a->Name()) != nullptr)
+        continue;
+      const std::string guess = closest_name(a->Name(), attr_names(def));
+      std::string msg = "unknown attribute '" + std::string(a->Name()) + "'";
+      if (!guess.empty())
+        msg += "; did you mean '" + guess + "'?";
+      msg += " (allowed: " + join(attr_names(def)) + ")";
+      const auto it = prov_.attr_set.find({xml, a->Name()});
+      if (it != prov_.attr_set.end())
+        msg += " (from --set " + it->second + ")";
+      fail(a->GetLineNum() > 0 ? a->GetLineNum() : node->line, label, msg);
+    }
+
+    // Attributes that are part of an "exactly one of" rule are not individually required.
+    std::set<std::string> in_choice;
+    for (const RuleDef& r : def.rules) {
+      if (r.kind == RuleDef::Kind::ExactlyOneOf) {
+        in_choice.insert(r.a);
+        in_choice.insert(r.b);
+      }
+    }
+
+    // Known attributes: parse given ones, fill defaults, report missing ones.
+    for (const AttrDef& a : def.attrs) {
+      const char* text = xml->Attribute(a.name.c_str());
+      if (text != nullptr) {
+        node->raw[a.name] = text;
+        Value v;
+        const std::string problem = parse_value(a, text, v);
+        if (!problem.empty()) {
+          // The attribute's own line; an overridden one reports its element's line.
+          const XMLAttribute* xa = xml->FindAttribute(a.name.c_str());
+          const bool overridden = prov_.attr_set.count({xml, a.name}) != 0;
+          fail(!overridden && xa->GetLineNum() > 0 ? xa->GetLineNum() : node->line, label,
+               attr_quote(*node, a.name) + " " + problem + "; allowed: " + allowed_text(a));
+        }
+        node->values[a.name] = v;
+      } else if (!a.default_text.empty()) {
+        Value v;
+        const std::string problem = parse_value(a, a.default_text, v);
+        if (!problem.empty()) {
+          throw std::logic_error("casefile schema: default of " + def.name + "." + a.name + " " +
+                                 problem);
+        }
+        node->values[a.name] = v;
+      } else if (a.required && in_choice.count(a.name) == 0) {
+        std::string msg = "missing required attribute '" + a.name + "'";
+        if (!a.unit.empty())
+          msg += " [" + a.unit + "]";
+        fail(node->line, label, msg + "; allowed: " + allowed_text(a));
+      }
+    }
+
+    check_rules(*node, label);
+
+    // Child elements, in document order.
+    std::map<std::string, int> first_line;
+    for (const XMLNode* c = xml->FirstChild(); c != nullptr; c = c->NextSibling()) {
+      if (const tinyxml2::XMLText* t = c->ToText()) {
+        const std::string content = trim(t->Value() ? t->Value() : "");
+        if (!content.empty()) {
+          const std::string shown = content.size() > 40 ? content.substr(0, 40) + "..." : content;
+          fail(c->GetLineNum() > 0 ? c->GetLineNum() : node->line, label,
+               "unexpected text '" + shown + "'; allowed: attributes and child elements only");
+        }
+        continue;
+      }
+      const XMLElement* ce = c->ToElement();
+      if (ce == nullptr)
+        continue;  // comments, processing instructions
+      const std::string cname = ce->Name();
+      const ElementDef* cdef = find_child(def, cname);
+      if (cdef == nullptr)
+        unknown_element(def, ce, label);
+      const int cline = element_line(ce);
+      const auto seen = first_line.find(cname);
+      if (seen != first_line.end() && cdef->occurs != Occurs::OneOrMore) {
+        fail(cline, element_label(ce, prov_),
+             "duplicate element " + angle(cname) + "; it may appear at most once in " +
+                 angle(def.name) + " (first at line " + std::to_string(seen->second) + ")");
+      }
+      if (seen == first_line.end())
+        first_line[cname] = cline;
+      node->children.push_back(validate(*cdef, ce, node.get()));
+    }
+
+    // Missing required children.
+    for (const ElementDef* cdef : children_of(def)) {
+      if (cdef->occurs == Occurs::OptionalOnce || first_line.count(cdef->name))
+        continue;
+      fail(
+          node->line, label,
+          "missing required element " + angle(cdef->name) + " (" + occurs_text(cdef->occurs) + ")");
+    }
+    return node;
+  }
+
+ private:
+  [[noreturn]] void unknown_element(const ElementDef& def, const XMLElement* ce,
+                                    const std::string& parent_label) const {
+    const std::string cname = ce->Name();
+    const std::vector<std::string> allowed = child_names(def);
+    std::string msg = "unknown element " + angle(cname);
+    const std::string guess = closest_name(cname, allowed);
+    const ElementDef* elsewhere = find_element_anywhere(cname);
+    if (elsewhere != nullptr && elsewhere->parent != def.name) {
+      msg = "element " + angle(cname) + " is not allowed in " + angle(def.name) +
+            (elsewhere->parent.empty() ? "; it is the root element"
+                                       : "; it belongs in " + angle(elsewhere->parent));
+    } else if (!guess.empty()) {
+      msg += "; did you mean " + angle(guess) + "?";
+    } else {
+      const std::string far = closest_name(cname, all_element_names());
+      if (!far.empty() && find_element_anywhere(far)->parent != def.name) {
+        msg += "; did you mean " + angle(far) + " (which belongs in " +
+               angle(find_element_anywhere(far)->parent) + ")?";
+      }
+    }
+    msg += " (allowed in " + angle(def.name) + ": " +
+           (allowed.empty() ? std::string("no child elements") : join(allowed)) + ")";
+    if (def.parent.empty()) {
+      msg +=
+          "; note: kelp today runs multibody-only scenes (stems, loads, gravity, buoyancy), "
+          "fluid elements such as <sph> are not part of the format yet";
+    }
+    fail(element_line(ce), parent_label, msg);
+  }
+
+  static double real_of(const Node& n, const std::string& a) {
+    return std::get<double>(n.values.at(a));
+  }
+
+  void check_rules(const Node& n, const std::string& label) const {
+    for (const RuleDef& r : n.def->rules) {
+      switch (r.kind) {
+        case RuleDef::Kind::ExactlyOneOf: {
+          const AttrDef* da = n.def->find_attr(r.a);
+          const AttrDef* db = n.def->find_attr(r.b);
+          if (n.given(r.a) && n.given(r.b)) {
+            fail(n.line, label,
+                 "attributes '" + r.a + "' = '" + n.raw.at(r.a) + "' and '" + r.b + "' = '" +
+                     n.raw.at(r.b) + "' are both given; allowed: " + rule_text(*n.def, r));
+          }
+          if (!n.given(r.a) && !n.given(r.b)) {
+            fail(n.line, label,
+                 "missing attribute: give exactly one of '" + r.a + "' (" + allowed_text(*da) +
+                     ") or '" + r.b + "' (" + allowed_text(*db) + ")");
+          }
+          break;
+        }
+        case RuleDef::Kind::OnlyWhenWord:
+          if (n.given(r.a) && n.values.count(r.b) &&
+              std::get<std::string>(n.values.at(r.b)) != r.word) {
+            fail(n.line, label,
+                 attr_quote(n, r.a) + " is not allowed with " + r.b + "=\"" +
+                     std::get<std::string>(n.values.at(r.b)) +
+                     "\"; allowed: " + rule_text(*n.def, r));
+          }
+          break;
+        case RuleDef::Kind::Less:
+        case RuleDef::Kind::LessOrEqual: {
+          if (!n.values.count(r.a) || !n.values.count(r.b))
+            break;
+          const double va = real_of(n, r.a);
+          const double vb = real_of(n, r.b);
+          const bool strict = r.kind == RuleDef::Kind::Less;
+          if (strict ? !(va < vb) : !(va <= vb)) {
+            fail(n.line, label,
+                 attr_quote(n, r.a) + " is not " + (strict ? "less than" : "at most") + " '" + r.b +
+                     "' = '" + format_real(vb) + "'; allowed: " + rule_text(*n.def, r));
+          }
+          break;
+        }
+        case RuleDef::Kind::RequiresElement: {
+          const XMLElement* parent = n.xml->Parent() ? n.xml->Parent()->ToElement() : nullptr;
+          if (parent != nullptr && parent->FirstChildElement(r.b.c_str()) == nullptr) {
+            fail(n.line, label,
+                 "requires a " + angle(r.b) + " element in " + angle(parent->Name()) +
+                     ", which is missing" + (r.why.empty() ? "" : " (" + r.why + ")"));
+          }
+          break;
+        }
+        case RuleDef::Kind::PerpendicularToParent: {
+          if (n.parent == nullptr || !n.values.count(r.a) || !n.parent->values.count(r.b))
+            break;
+          const Eigen::Vector3d& u = std::get<Eigen::Vector3d>(n.values.at(r.a));
+          const Eigen::Vector3d& v = std::get<Eigen::Vector3d>(n.parent->values.at(r.b));
+          if (std::abs(u.dot(v)) > 1e-9) {
+            fail(n.line, label,
+                 attr_quote(n, r.a) + " is not perpendicular to the " + angle(n.def->parent) +
+                     " '" + r.b + "' = '" + n.parent->raw.at(r.b) + "' (line " +
+                     std::to_string(n.parent->line) + "); allowed: " + rule_text(*n.def, r));
+          }
+          break;
+        }
+        case RuleDef::Kind::UniqueAmongSiblings: {
+          if (n.parent == nullptr)
+            break;
+          const Value& mine = n.values.at(r.a);
+          for (const auto& sib : n.parent->children) {
+            if (sib->def == n.def && sib->values.at(r.a) == mine) {
+              fail(n.line, label,
+                   attr_quote(n, r.a) + " is already used by the " + angle(n.def->name) +
+                       " at line " + std::to_string(sib->line) +
+                       "; allowed: " + rule_text(*n.def, r));
+            }
+          }
+          break;
+        }
+      }
+    }
+  }
+
+  std::string file_;
+  const Provenance& prov_;
+};
+
+// --- --set overrides -----------------------------------------------------------------------
+
+struct KeySegment {
+  std::string name;
+  bool has_selector = false;
+  std::string selector;
+};
+
+[[noreturn]] void override_fail(const std::string& file, const std::string& set,
+                                const std::string& msg) {
+  throw CaseError(file + ": --set " + set + ": " + msg);
+}
+
+std::vector<std::string> stem_like_names(const XMLElement* parent, const std::string& tag) {
+  std::vector<std::string> names;
+  for (const XMLElement* e = parent->FirstChildElement(tag.c_str()); e != nullptr;
+       e = e->NextSiblingElement(tag.c_str())) {
+    const char* n = e->Attribute("name");
+    names.push_back(n ? n : "(unnamed)");
+  }
+  return names;
+}
+
+void apply_override(XMLDocument& doc, const std::string& file, const std::string& set,
+                    Provenance& prov) {
+  const std::string usage =
+      "expected KEY=VALUE, e.g. solver.rtol=1e-9, stem.segments=40, "
+      "stem[NAME].line_load.q=0.004";
+  const std::size_t eq = set.find('=');
+  if (eq == std::string::npos) {
+    throw CaseError(file + ": --set '" + set + "': malformed override (no '='); " + usage);
+  }
+  const std::string key = trim(set.substr(0, eq));
+  const std::string value = set.substr(eq + 1);
+  if (key.empty()) {
+    throw CaseError(file + ": --set '" + set + "': malformed override (empty key); " + usage);
+  }
+
+  // Split the key into segments: elem[.elem[SEL]...].attr
+  std::vector<KeySegment> segs;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = key.find('.', start);
+    std::string part =
+        key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    KeySegment seg;
+    const std::size_t lb = part.find('[');
+    if (lb != std::string::npos) {
+      if (part.back() != ']' || part.find(']') != part.size() - 1) {
+        override_fail(file, set, "malformed key segment '" + part + "'; " + usage);
+      }
+      seg.has_selector = true;
+      seg.selector = part.substr(lb + 1, part.size() - lb - 2);
+      part = part.substr(0, lb);
+      if (seg.selector.empty())
+        override_fail(file, set, "empty selector in '" + part + "[]'");
+    }
+    if (part.empty())
+      override_fail(file, set, "malformed key (empty segment); " + usage);
+    seg.name = part;
+    segs.push_back(seg);
+    if (dot == std::string::npos)
+      break;
+    start = dot + 1;
+  }
+  if (segs.size() < 2) {
+    override_fail(file, set, "key '" + key + "' needs ELEMENT.ATTRIBUTE; " + usage);
+  }
+
+  XMLElement* elem = doc.RootElement();
+  const ElementDef* def = &root_element();
+  std::size_t i = 0;
+  if (segs[0].name == def->name && !segs[0].has_selector)
+    i = 1;
+  for (; i + 1 < segs.size(); ++i) {
+    const KeySegment& seg = segs[i];
+    const ElementDef* cdef = find_child(*def, seg.name);
+    if (cdef == nullptr) {
+      const std::vector<std::string> allowed = child_names(*def);
+      std::string msg = "unknown element " + angle(seg.name) + " in " + angle(def->name);
+      const std::string guess = closest_name(seg.name, allowed);
+      if (!guess.empty())
+        msg += "; did you mean " + angle(guess) + "?";
+      msg += " (allowed: " + (allowed.empty() ? std::string("none") : join(allowed)) + ")";
+      override_fail(file, set, msg);
+    }
+    XMLElement* target = nullptr;
+    if (cdef->occurs == Occurs::OneOrMore) {
+      const std::vector<std::string> names = stem_like_names(elem, cdef->name);
+      const std::string listed = names.empty() ? "none" : join(names);
+      if (seg.has_selector) {
+        for (XMLElement* e = elem->FirstChildElement(cdef->name.c_str()); e != nullptr;
+             e = e->NextSiblingElement(cdef->name.c_str())) {
+          const char* n = e->Attribute("name");
+          if (n != nullptr && seg.selector == n) {
+            target = e;
+            break;
+          }
+        }
+        if (target == nullptr) {
+          std::string msg = "no " + angle(cdef->name) + " named '" + seg.selector + "'";
+          const std::string guess = closest_name(seg.selector, names);
+          if (!guess.empty())
+            msg += "; did you mean '" + guess + "'?";
+          override_fail(file, set, msg + " (" + cdef->name + " names: " + listed + ")");
+        }
+      } else {
+        if (names.size() != 1) {
+          override_fail(file, set,
+                        "the case has " + std::to_string(names.size()) + " " + angle(cdef->name) +
+                            " elements (names: " + listed + "); select one with " + cdef->name +
+                            "[NAME]." + segs.back().name);
+        }
+        target = elem->FirstChildElement(cdef->name.c_str());
+      }
+    } else {
+      if (seg.has_selector) {
+        override_fail(file, set,
+                      angle(cdef->name) + " appears at most once; drop the selector '[" +
+                          seg.selector + "]'");
+      }
+      target = elem->FirstChildElement(cdef->name.c_str());
+      if (target == nullptr) {
+        target = doc.NewElement(cdef->name.c_str());
+        elem->InsertEndChild(target);
+        prov.created[target] = set;
+      }
+    }
+    elem = target;
+    def = cdef;
+  }
+
+  const KeySegment& last = segs.back();
+  if (last.has_selector)
+    override_fail(file, set, "an attribute takes no selector: '" + key + "'");
+  if (def->find_attr(last.name) == nullptr) {
+    std::string msg = "unknown attribute '" + last.name + "' of " + angle(def->name);
+    if (find_child(*def, last.name) != nullptr) {
+      msg += "; " + angle(last.name) + " is an element, give one of its attributes (" + key +
+             ".ATTRIBUTE)";
+    } else {
+      const std::string guess = closest_name(last.name, attr_names(*def));
+      if (!guess.empty())
+        msg += "; did you mean '" + guess + "'?";
+    }
+    override_fail(file, set, msg + " (allowed: " + join(attr_names(*def)) + ")");
+  }
+  elem->SetAttribute(last.name.c_str(), value.c_str());
+  prov.attr_set[{elem, last.name}] = set;
+}
+
+// --- CaseSpec builder ----------------------------------------------------------------------
+
+double real_at(const Node& n, const std::string& a) {
+  return std::get<double>(n.values.at(a));
+}
+long int_at(const Node& n, const std::string& a) {
+  return std::get<long>(n.values.at(a));
+}
+const Eigen::Vector3d& vec_at(const Node& n, const std::string& a) {
+  return std::get<Eigen::Vector3d>(n.values.at(a));
+}
+const std::string& str_at(const Node& n, const std::string& a) {
+  return std::get<std::string>(n.values.at(a));
+}
+
+StemCaseSpec build_stem(const Node& n) {
+  StemCaseSpec s;
+  s.line = n.line;
+  mb::RodSpec& r = s.rod;
+  r.name = str_at(n, "name");
+  r.length = real_at(n, "length");
+  r.section.diameter = real_at(n, "diameter");
+  r.youngs_modulus = real_at(n, "youngs_modulus");
+  r.shear_modulus = n.given("shear_modulus")
+                        ? real_at(n, "shear_modulus")
+                        : r.youngs_modulus / (2.0 * (1.0 + real_at(n, "poisson_ratio")));
+  r.density = real_at(n, "density");
+  r.segments = static_cast<int>(int_at(n, "segments"));
+  r.joints = str_at(n, "joints") == "segment_ends" ? mb::JointPlacement::SegmentEnds
+                                                   : mb::JointPlacement::Hencky;
+  r.base = vec_at(n, "base");
+  r.direction = vec_at(n, "direction");
+  r.damping_time = real_at(n, "damping_time");
+  // section: only "circle" exists; the diameter above describes it.
+  for (const auto& c : n.children) {
+    const std::string& tag = c->def->name;
+    if (tag == "line_load") {
+      LineLoadSpec l;
+      l.q = real_at(*c, "q");
+      l.direction = vec_at(*c, "direction");
+      s.line_load = l;
+    } else if (tag == "tip_load") {
+      TipLoadSpec t;
+      t.force = vec_at(*c, "force");
+      s.tip_load = t;
+    } else if (tag == "initial_velocity") {
+      InitialVelocitySpec v;
+      v.shape = InitialVelocitySpec::Shape::FirstMode;  // the only word of 'shape'
+      v.tip_speed = real_at(*c, "tip_speed");
+      v.direction = vec_at(*c, "direction");
+      s.initial_velocity = v;
+    }
+  }
+  return s;
+}
+
+CaseSpec build_case(const Node& root, const std::string& file) {
+  CaseSpec spec;
+  spec.file = file;
+  spec.name = str_at(root, "name");
+  for (const auto& c : root.children) {
+    const std::string& tag = c->def->name;
+    if (tag == "gravity") {
+      GravitySpec g;
+      g.acceleration = vec_at(*c, "acceleration");
+      spec.gravity = g;
+    } else if (tag == "buoyancy") {
+      BuoyancySpec b;
+      b.fluid_density = real_at(*c, "fluid_density");
+      spec.buoyancy = b;
+    } else if (tag == "solver") {
+      spec.solver.rtol = real_at(*c, "rtol");
+      spec.solver.atol = real_at(*c, "atol");
+      spec.solver.max_order = static_cast<int>(int_at(*c, "max_order"));
+      spec.solver.max_steps = int_at(*c, "max_steps");
+    } else if (tag == "run") {
+      spec.run.mode =
+          str_at(*c, "mode") == "static" ? RunSpec::Mode::Static : RunSpec::Mode::Dynamic;
+      spec.run.end_time = real_at(*c, "end_time");
+      spec.run.output_interval = real_at(*c, "output_interval");
+      spec.run.static_tolerance = real_at(*c, "tolerance");
+    } else if (tag == "stem") {
+      spec.stems.push_back(build_stem(*c));
+    }
+  }
+  return spec;
+}
+
+}  // namespace
+
+CaseSpec parse_case_string(const std::string& xml, const std::string& display_name,
+                           const std::vector<std::string>& overrides) {
+  XMLDocument doc;
+  if (trim(xml).empty()) {
+    throw CaseError(display_name + ": empty case file; expected a <" + root_element().name +
+                    "> root element");
+  }
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    const int line = doc.ErrorLineNum();
+    throw CaseError(display_name + ": XML syntax error" +
+                    (line > 0 ? " at line " + std::to_string(line) : std::string()) + ": " +
+                    doc.ErrorStr());
+  }
+  XMLElement* root = doc.RootElement();
+  if (root == nullptr) {
+    throw CaseError(display_name + ": no root element; expected <" + root_element().name + ">");
+  }
+  if (root->Name() != root_element().name) {
+    throw CaseError(display_name + ":" + std::to_string(root->GetLineNum()) +
+                    ": root element is <" + root->Name() + ">; allowed: <" + root_element().name +
+                    ">");
+  }
+  if (const XMLElement* second = root->NextSiblingElement()) {
+    throw CaseError(display_name + ":" + std::to_string(second->GetLineNum()) +
+                    ": second top-level element <" + second->Name() +
+                    "> after the root; allowed: a single <" + root_element().name +
+                    "> root element");
+  }
+
+  Provenance prov;
+  for (const std::string& set : overrides)
+    apply_override(doc, display_name, set, prov);
+
+  Validator validator(display_name, prov);
+  const std::unique_ptr<Node> tree = validator.validate(root_element(), root, nullptr);
+  return build_case(*tree, display_name);
+}
+
+CaseSpec parse_case_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw CaseError(path + ": cannot read case file: is a directory");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw CaseError(path + ": cannot open case file: " + std::strerror(errno));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad())
+    throw CaseError(path + ": cannot read case file");
+  return parse_case_string(text.str(), path, overrides);
+}
+
+}  // namespace kelp::casefile

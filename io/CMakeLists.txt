@@ -1,0 +1,8 @@
+# kelp_io: HDF5 + XDMF + CSV run output (layout: docs/OUTPUT.md).
+add_library(kelp_io
+  run_output.cpp
+)
+target_include_directories(kelp_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(kelp_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(kelp_io PRIVATE ${HDF5_C_DEFINITIONS} KELP_VERSION="${PROJECT_VERSION}")
+target_link_libraries(kelp_io PUBLIC Eigen3::Eigen PRIVATE kelp_warnings ${HDF5_C_LIBRARIES})

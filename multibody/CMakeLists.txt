@@ -1,0 +1,13 @@
+# kelp_multibody: rod library, chain DAE and the SUNDIALS IDA integrator.
+add_library(kelp_multibody
+  rod.cpp
+  chain_dae.cpp
+  loads.cpp
+  ida_integrator.cpp
+  chain_system.cpp
+)
+target_include_directories(kelp_multibody PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kelp_multibody
+  PUBLIC Eigen3::Eigen
+  PRIVATE kelp_warnings SUNDIALS::ida_shared SUNDIALS::nvecserial_shared
+          SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolband_shared)

@@ -1,0 +1,12 @@
+# tests/casefile: the XML case-file layer (schema, parser, error messages, --set, FORMAT.md).
+add_executable(test_casefile
+  test_valid.cpp
+  test_errors.cpp
+  test_overrides.cpp
+  test_reference.cpp
+)
+target_link_libraries(test_casefile PRIVATE kelp_casefile kelp_warnings GTest::gtest_main)
+target_compile_definitions(test_casefile PRIVATE
+  KELP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  KELP_XML_ERRORS_DIR="${KELP_TEST_DATA}/xml_errors")
+gtest_discover_tests(test_casefile PROPERTIES LABELS casefile)

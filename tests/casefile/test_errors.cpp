@@ -1,0 +1,326 @@
+// Error messages: every malformed case file in tests/data/xml_errors/ must fail with a
+// CaseError naming the file, the line, the element, the attribute, the value and what is
+// allowed; plus inline-XML errors via parse_case_string.
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "casefile/parser.hpp"
+
+namespace kc = kelp::casefile;
+
+namespace {
+
+struct ErrorCase {
+  const char* file;  // in tests/data/xml_errors/
+  int line;          // expected line (0: message has no line)
+  std::vector<std::string> fragments;
+};
+
+std::string error_of(const std::string& path) {
+  try {
+    kc::parse_case_file(path);
+  } catch (const kc::CaseError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::string string_error(const std::string& xml, const std::vector<std::string>& sets = {}) {
+  try {
+    kc::parse_case_string(xml, "inline.xml", sets);
+  } catch (const kc::CaseError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const std::vector<ErrorCase>& corpus() {
+  static const std::vector<ErrorCase> cases = {
+      {"syntax_error.xml", 0, {"XML syntax error at line "}},
+      {"wrong_root.xml", 3, {"root element is <case>", "allowed: <kelp>"}},
+      {"unknown_element.xml",
+       5,
+       {"<kelp name=\"bad\">: unknown element <stme>; did you mean <stem>?",
+        "allowed in <kelp>: gravity, buoyancy, solver, run, stem"}},
+      {"unknown_sph.xml", 5, {"<kelp name=\"bad\">: unknown element <sph>", "multibody-only"}},
+      {"unknown_attribute.xml",
+       6,
+       {"<stem name=\"s1\">: unknown attribute 'segmnets'; did you mean 'segments'?",
+        "(allowed: name, length, diameter,"}},
+      {"missing_length.xml",
+       5,
+       {"<stem name=\"s1\">: missing required attribute 'length' [m]", "allowed: real > 0 [m]"}},
+      {"not_a_number.xml",
+       5,
+       {"<stem name=\"s1\">: attribute 'length' = 'abc' is not a number; allowed: real > 0 [m]"}},
+      {"trailing_garbage.xml", 5, {"attribute 'length' = '0.25m' is not a number", "real > 0 [m]"}},
+      {"segments_zero.xml",
+       6,
+       {"<stem name=\"s1\">: attribute 'segments' = '0' is out of range; allowed: integer in "
+        "[1, 10000]"}},
+      {"segments_fraction.xml", 6, {"attribute 'segments' = '2.5' is not an integer", "integer"}},
+      {"infinite_modulus.xml",
+       5,
+       {"attribute 'youngs_modulus' = '1e400' is not a finite number; allowed: real > 0 [Pa]"}},
+      {"nan_density.xml", 6, {"attribute 'density' = 'nan' is not a finite number", "[kg/m^3]"}},
+      {"vector_two_components.xml",
+       6,
+       {"attribute 'base' = '0 0' has 2 components (3 needed); allowed: vector \"x y z\" [m]"}},
+      {"vector_not_number.xml",
+       6,
+       {"attribute 'direction' = '1 0 x' has component 3 'x' that is not a number",
+        "allowed: nonzero vector \"x y z\""}},
+      {"zero_direction.xml",
+       6,
+       {"attribute 'direction' = '0 0 0' is the zero vector", "allowed: nonzero vector"}},
+      {"bad_joints_word.xml",
+       6,
+       {"attribute 'joints' = 'henky' is not a known option (did you mean 'hencky'?)",
+        "allowed: one of: hencky, segment_ends"}},
+      {"bad_mode_word.xml",
+       4,
+       {"<run>: attribute 'mode' = 'dynamc' is not a known option (did you mean 'dynamic'?)",
+        "one of: dynamic, static"}},
+      {"duplicate_solver.xml",
+       6,
+       {"<solver>: duplicate element <solver>; it may appear at most once in <kelp>",
+        "first at line 4"}},
+      {"duplicate_stem_names.xml",
+       7,
+       {"<stem name=\"s1\">: attribute 'name' = 's1' is already used by the <stem> at line 5",
+        "unique among <stem>"}},
+      {"both_moduli.xml",
+       5,
+       {"attributes 'shear_modulus' = '3e5' and 'poisson_ratio' = '0.5' are both given",
+        "exactly one of 'shear_modulus' or 'poisson_ratio'"}},
+      {"neither_modulus.xml",
+       5,
+       {"<stem name=\"s1\">: missing attribute: give exactly one of 'shear_modulus' (real > 0 "
+        "[Pa]) or 'poisson_ratio' (real in (-1, 0.5])"}},
+      {"thick_stem.xml",
+       5,
+       {"attribute 'diameter' = '0.3' is not less than 'length' = '0.25'",
+        "allowed: diameter < length"}},
+      {"tolerance_dynamic.xml",
+       4,
+       {"<run>: attribute 'tolerance' = '1e-10' is not allowed with mode=\"dynamic\"",
+        "allowed: 'tolerance' only with mode=\"static\""}},
+      {"buoyancy_without_gravity.xml",
+       4,
+       {"<buoyancy>: requires a <gravity> element in <kelp>, which is missing"}},
+      {"velocity_not_perpendicular.xml",
+       7,
+       {"<initial_velocity> in <stem name=\"s1\">: attribute 'direction' = '1 0 1' is not "
+        "perpendicular to the <stem> 'direction' = '1 0 0' (line 5)"}},
+      {"missing_run.xml",
+       3,
+       {"<kelp name=\"bad\">: missing required element <run> (required, exactly once)"}},
+      {"no_stem.xml",
+       3,
+       {"<kelp name=\"bad\">: missing required element <stem> (required, one or more)"}},
+      {"output_interval_too_long.xml",
+       4,
+       {"<run>: attribute 'output_interval' = '2' is not at most 'end_time' = '1'",
+        "allowed: output_interval <= end_time"}},
+      {"bad_stem_name.xml",
+       5,
+       {"attribute 'name' = 'my stem' is not a valid name",
+        "allowed: name of letters, digits, '_' and '-'"}},
+      {"rtol_too_large.xml",
+       4,
+       {"<solver>: attribute 'rtol' = '0.1' is out of range; allowed: real in (0, 0.01]"}},
+      {"negative_line_load.xml",
+       7,
+       {"<line_load> in <stem name=\"s1\">: attribute 'q' = '-0.002' is out of range; allowed: "
+        "real >= 0 [N/m]"}},
+      {"text_content.xml", 5, {"<kelp name=\"bad\">: unexpected text 'hello'"}},
+  };
+  return cases;
+}
+
+}  // namespace
+
+class CasefileErrorCorpus : public ::testing::TestWithParam<ErrorCase> {};
+
+TEST_P(CasefileErrorCorpus, MessageNamesFileLineAndProblem) {
+  const ErrorCase& c = GetParam();
+  const std::string path = std::string(KELP_XML_ERRORS_DIR) + "/" + c.file;
+  const std::string msg = error_of(path);
+  const std::string where = c.line > 0 ? path + ":" + std::to_string(c.line) + ": " : path + ": ";
+  EXPECT_EQ(msg.rfind(where, 0), 0u) << "expected prefix '" << where << "' in\n  " << msg;
+  for (const std::string& f : c.fragments) {
+    EXPECT_NE(msg.find(f), std::string::npos) << "missing '" << f << "' in\n  " << msg;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Corpus, CasefileErrorCorpus, ::testing::ValuesIn(corpus()),
+                         [](const ::testing::TestParamInfo<ErrorCase>& param_info) {
+                           std::string n = param_info.param.file;
+                           n = n.substr(0, n.find('.'));
+                           for (char& ch : n) {
+                             if (ch == '-')
+                               ch = '_';
+                           }
+                           return n;
+                         });
+
+namespace {
+
+const char* kValid = R"(<kelp name="inline">
+  <run mode="dynamic" end_time="1" output_interval="0.1"/>
+  <stem name="s1" length="0.25" diameter="0.01" youngs_modulus="0.82e6" poisson_ratio="0.5"
+        density="290" segments="20" base="0 0 0" direction="1 0 0"/>
+</kelp>
+)";
+
+std::string with(const std::string& from, const std::string& to) {
+  std::string xml = kValid;
+  const std::size_t at = xml.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  xml.replace(at, from.size(), to);
+  return xml;
+}
+
+}  // namespace
+
+TEST(CasefileErrors, MissingFile) {
+  const std::string msg = error_of("/nonexistent/dir/case.xml");
+  EXPECT_EQ(msg, "/nonexistent/dir/case.xml: cannot open case file: No such file or directory");
+}
+
+TEST(CasefileErrors, DirectoryInsteadOfFile) {
+  EXPECT_NE(error_of(KELP_XML_ERRORS_DIR).find("is a directory"), std::string::npos);
+}
+
+TEST(CasefileErrors, EmptyDocument) {
+  EXPECT_EQ(string_error("  \n"), "inline.xml: empty case file; expected a <kelp> root element");
+}
+
+TEST(CasefileErrors, SyntaxErrorCarriesTinyxmlLine) {
+  const std::string msg = string_error("<kelp name=\"x\">\n\n  <run mode=\"static\"\n</kelp>\n");
+  EXPECT_EQ(msg.rfind("inline.xml: XML syntax error at line ", 0), 0u) << msg;
+}
+
+TEST(CasefileErrors, SecondTopLevelElement) {
+  const std::string msg = string_error(std::string(kValid) + "<kelp name=\"again\"/>\n");
+  EXPECT_NE(msg.find("inline.xml:6: second top-level element <kelp>"), std::string::npos) << msg;
+}
+
+TEST(CasefileErrors, RootNameRequiredAndChecked) {
+  EXPECT_NE(string_error(with("<kelp name=\"inline\">", "<kelp>"))
+                .find("inline.xml:1: <kelp>: missing required attribute 'name'"),
+            std::string::npos);
+  EXPECT_NE(string_error(with("name=\"inline\"", "name=\"a/b\""))
+                .find("inline.xml:1: <kelp name=\"a/b\">: attribute 'name' = 'a/b' is not a "
+                      "valid name"),
+            std::string::npos);
+}
+
+TEST(CasefileErrors, IntegerGivenExponentOrOverflow) {
+  EXPECT_NE(string_error(with("segments=\"20\"", "segments=\"1e3\"")).find("is not an integer"),
+            std::string::npos);
+  EXPECT_NE(string_error(with("segments=\"20\"", "segments=\"99999999999999999999999\""))
+                .find("is out of range; allowed: integer in [1, 10000]"),
+            std::string::npos);
+  EXPECT_NE(string_error(with("segments=\"20\"", "segments=\"\"")).find("'segments' = '' is empty"),
+            std::string::npos);
+}
+
+TEST(CasefileErrors, NonFiniteAndHexNumbers) {
+  EXPECT_NE(string_error(with("length=\"0.25\"", "length=\"inf\"")).find("is not a finite number"),
+            std::string::npos);
+  EXPECT_NE(string_error(with("length=\"0.25\"", "length=\"0x1p-2\"")).find("is not a number"),
+            std::string::npos);
+  EXPECT_NE(string_error(with("base=\"0 0 0\"", "base=\"0 0 1e999\""))
+                .find("has component 3 '1e999' that is not a finite number"),
+            std::string::npos);
+  EXPECT_NE(string_error(with("base=\"0 0 0\"", "base=\"0 0 0 0\"")).find("has 4 components"),
+            std::string::npos);
+}
+
+TEST(CasefileErrors, PoissonRatioRange) {
+  const std::string msg = string_error(with("poisson_ratio=\"0.5\"", "poisson_ratio=\"0.6\""));
+  EXPECT_NE(msg.find("inline.xml:3: <stem name=\"s1\">: attribute 'poisson_ratio' = '0.6' is out "
+                     "of range; allowed: real in (-1, 0.5]"),
+            std::string::npos)
+      << msg;
+  EXPECT_NE(
+      string_error(with("poisson_ratio=\"0.5\"", "poisson_ratio=\"-1\"")).find("out of range"),
+      std::string::npos);
+}
+
+TEST(CasefileErrors, UnknownElementInsideStemAndMisplacedElement) {
+  std::string msg = string_error(with("direction=\"1 0 0\"/>",
+                                      "direction=\"1 0 0\">\n"
+                                      "    <tip_lod force=\"0 0 1\"/>\n"
+                                      "  </stem>"));
+  EXPECT_NE(msg.find("inline.xml:5: <stem name=\"s1\">: unknown element <tip_lod>; did you mean "
+                     "<tip_load>?"),
+            std::string::npos)
+      << msg;
+  EXPECT_EQ(msg.find("multibody-only"), std::string::npos) << msg;
+  msg = string_error(with("<run", "<line_load q=\"1\"/>\n  <run"));
+  EXPECT_NE(msg.find("inline.xml:2: <kelp name=\"inline\">: element <line_load> is not allowed in "
+                     "<kelp>; it belongs in <stem>"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(CasefileErrors, FluidElementsGetMultibodyHint) {
+  for (const char* tag : {"fluid", "wavemaker", "sph"}) {
+    const std::string msg = string_error(with("<run", std::string("<") + tag + "/>\n  <run"));
+    EXPECT_NE(msg.find(std::string("unknown element <") + tag + ">"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("kelp today runs multibody-only scenes"), std::string::npos) << msg;
+  }
+}
+
+TEST(CasefileErrors, CaseOfNamesMatters) {
+  const std::string msg = string_error(with("<stem ", "<Stem "));
+  EXPECT_NE(msg.find("unknown element <Stem>; did you mean <stem>?"), std::string::npos) << msg;
+}
+
+TEST(CasefileErrors, MissingRequiredChildOfInitialVelocity) {
+  const std::string msg = string_error(
+      with("direction=\"1 0 0\"/>",
+           "direction=\"1 0 0\">\n    <initial_velocity shape=\"first_mode\" direction=\"0 1 0\"/>"
+           "\n  </stem>"));
+  EXPECT_NE(msg.find("inline.xml:5: <initial_velocity> in <stem name=\"s1\">: missing required "
+                     "attribute 'tip_speed' [m/s]; allowed: real [m/s]"),
+            std::string::npos)
+      << msg;
+}
+
+// Never a crash and never a non-CaseError exception: every prefix of a full case, and the case
+// with any one character deleted, either parses or fails with a CaseError.
+TEST(CasefileErrors, MutatedInputsOnlyEverThrowCaseError) {
+  const std::string full = R"(<kelp name="m">
+  <gravity acceleration="0 0 -9.81"/>
+  <buoyancy fluid_density="1000"/>
+  <solver rtol="1e-8" max_order="3"/>
+  <run mode="static" end_time="1" output_interval="0.1" tolerance="1e-9"/>
+  <stem name="a" length="0.25" diameter="0.01" youngs_modulus="0.82e6" poisson_ratio="0.5"
+        density="290" segments="20" base="0 0 0" direction="1 0 0">
+    <line_load q="0.002" direction="0 0 -1"/>
+    <tip_load force="0 0 -0.001"/>
+    <initial_velocity shape="first_mode" tip_speed="0.01" direction="0 0 1"/>
+  </stem>
+</kelp>
+)";
+  ASSERT_NO_THROW(kc::parse_case_string(full, "m.xml"));
+  int errors = 0;
+  for (std::size_t i = 0; i < full.size(); ++i) {
+    for (const std::string& xml : {full.substr(0, i), full.substr(0, i) + full.substr(i + 1)}) {
+      try {
+        kc::parse_case_string(xml, "m.xml", {"stem.segments=3"});
+      } catch (const kc::CaseError& e) {
+        ++errors;
+        EXPECT_EQ(std::string(e.what()).rfind("m.xml", 0), 0u) << e.what();
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << "non-CaseError exception '" << e.what() << "' for\n" << xml;
+      }
+    }
+  }
+  EXPECT_GT(errors, static_cast<int>(full.size()));
+}

@@ -1,0 +1,6 @@
+<?xml version="1.0"?>
+<!-- no <run> element -->
+<kelp name="bad">
+  <stem name="s1" length="0.25" diameter="0.01" youngs_modulus="0.82e6" poisson_ratio="0.5"
+        density="290" segments="20" base="0 0 0" direction="1 0 0"/>
+</kelp>

@@ -1,0 +1,1 @@
+# tests/multibody: the chain regression suite (being written).

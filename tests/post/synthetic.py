@@ -1,0 +1,98 @@
+"""Synthetic kelp run output for the kelp-post tests, in exactly the layout the C++
+writer produces (docs/POSTPROCESSING.md, "Run output"): a cantilever along +z swaying in x
+as w(s, t) = A phi1(s) sin(omega t), phi1 the clamped-free first mode normalised to 1
+at the tip, with a uniform line force f0 cos(omega t) in x."""
+
+import math
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+TOOLS = HERE.parent.parent / "tools"
+KELP_POST = TOOLS / "kelp-post"
+if str(TOOLS) not in sys.path:
+    sys.path.insert(0, str(TOOLS))
+
+BETA1_L = 1.8751040687119611  # first root of cos(x) cosh(x) = -1
+
+
+def phi1(s, length):
+    """Clamped-free first bending mode, phi1(0) = 0, phi1(L) = 1."""
+    b = BETA1_L / length
+    sigma = ((math.cosh(BETA1_L) + math.cos(BETA1_L))
+             / (math.sinh(BETA1_L) + math.sin(BETA1_L)))
+
+    def raw(x):
+        return np.cosh(b * x) - np.cos(b * x) - sigma * (np.sinh(b * x) - np.sin(b * x))
+    return raw(np.asarray(s, dtype=float)) / raw(length)
+
+
+def make_run(run_dir, stem="stem", amplitude=0.02, freq=1.0, segments=20, length=0.25,
+             diameter=0.01, youngs_modulus=0.82e6, density=290.0, end_time=4.0, dt=0.01,
+             f0=0.5, case_name="synthetic_cantilever", extra_stems=()):
+    """Write run_dir/results.h5 and run_dir/<stem>_tip.csv; returns the time vector."""
+    import h5py
+    run_dir = Path(run_dir)
+    os.makedirs(run_dir, exist_ok=True)
+    t = dt * np.arange(int(round(end_time / dt)) + 1)
+    w = 2 * math.pi * freq
+    with h5py.File(run_dir / "results.h5", "w") as f:
+        f.attrs["case_name"] = case_name
+        f.attrs["kelp_version"] = "0.1.0"
+        f.attrs["status"] = "completed"
+        for name in (stem,) + tuple(extra_stems):
+            n = segments
+            s = np.linspace(0.0, length, n + 1)
+            shape = phi1(s, length)
+            nodes = np.zeros((t.size, n + 1, 3))
+            nodes[:, :, 0] = amplitude * np.outer(np.sin(w * t), shape)
+            nodes[:, :, 2] = s
+            pos = 0.5 * (nodes[:, 1:] + nodes[:, :-1])
+            d = nodes[:, 1:] - nodes[:, :-1]
+            theta = np.arctan2(d[:, :, 0], d[:, :, 2])
+            quat = np.zeros((t.size, n, 4))
+            quat[:, :, 0] = np.cos(theta / 2)
+            quat[:, :, 2] = np.sin(theta / 2)
+            vel = np.zeros_like(pos)
+            vel[:, :, 0] = amplitude * w * np.outer(np.cos(w * t), 0.5 * (shape[1:] + shape[:-1]))
+            omega = np.zeros_like(pos)
+            omega[:, :, 1] = np.gradient(theta, t, axis=0)
+            force = np.zeros_like(pos)
+            force[:, :, 0] = (f0 * length / n) * np.cos(w * t)[:, None]
+            g = f.create_group(f"stems/{name}")
+            g.attrs["segments"] = n
+            g.attrs["length"] = length
+            g.attrs["diameter"] = diameter
+            g.attrs["youngs_modulus"] = youngs_modulus
+            g.attrs["density"] = density
+            for key, arr in (("time", t), ("nodes", nodes), ("position", pos),
+                             ("quaternion", quat), ("velocity", vel),
+                             ("angular_velocity", omega), ("force", force),
+                             ("torque", np.zeros_like(pos))):
+                g.create_dataset(key, data=arr.astype(np.float64))
+            tip = nodes[:, -1, :]
+            vtip = np.zeros_like(tip)
+            vtip[:, 0] = amplitude * w * np.cos(w * t)
+            np.savetxt(run_dir / f"{name}_tip.csv", np.column_stack([t, tip, vtip]),
+                       delimiter=",", header="time_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s",
+                       comments="", fmt="%.12g")
+    return t
+
+
+def write_csv(path, columns):
+    """CSV from an ordered dict name -> 1-D array."""
+    names = list(columns)
+    np.savetxt(path, np.column_stack([columns[k] for k in names]), delimiter=",",
+               header=",".join(names), comments="", fmt="%.12g")
+    return Path(path)
+
+
+CASE_XML = """<kelp name="cantilever_dynamic">
+  <gravity acceleration="0 0 -9.81"/>
+  <stem name="stem" length="0.25" diameter="0.01" youngs_modulus="0.82e6" poisson_ratio="0.5" density="290" segments="20" joints="hencky" base="0 0 0" direction="0 0 1"/>
+  <run mode="dynamic" end_time="4.3" output_interval="0.005"/>
+</kelp>
+"""

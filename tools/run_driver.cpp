@@ -1,0 +1,241 @@
+// The run driver: scene assembly, the time loop, output and failure diagnosis.
+#include "tools/run_driver.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+#include "io/run_output.hpp"
+#include "multibody/chain_system.hpp"
+
+namespace kelp::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// One stem of the scene and what the driver needs to report about it.
+struct StemRun {
+  std::string name;
+  std::unique_ptr<mb::ChainSystem> chain;
+  Eigen::Vector3d rest_tip = Eigen::Vector3d::Zero();
+};
+
+mb::ChainOptions chain_options(const casefile::SolverSpec& solver) {
+  mb::ChainOptions o;
+  o.integrator.rtol = solver.rtol;
+  o.integrator.max_order = solver.max_order;
+  o.integrator.max_steps = solver.max_steps;
+  o.atol_position = solver.atol;
+  return o;
+}
+
+// Builds one stem with exactly the loads its case declares.
+StemRun build_stem(const casefile::CaseSpec& spec, const casefile::StemCaseSpec& stem) {
+  StemRun run;
+  run.name = stem.rod.name;
+  const bool is_static = spec.run.mode == casefile::RunSpec::Mode::Static;
+  mb::RodSpec rod = stem.rod;
+  if (is_static) rod.damping_time = std::max(rod.damping_time, mb::relaxation_damping_time(rod));
+  mb::ChainModel model = mb::discretise(rod);
+  run.chain = std::make_unique<mb::ChainSystem>(model, chain_options(spec.solver));
+  mb::ChainSystem& chain = *run.chain;
+  if (spec.gravity) {
+    chain.add_load(std::make_shared<mb::GravityLoad>(spec.gravity->acceleration));
+    if (spec.buoyancy) {
+      chain.add_load(std::make_shared<mb::BuoyancyLoad>(spec.buoyancy->fluid_density,
+                                                         spec.gravity->acceleration));
+    }
+  }
+  if (stem.line_load) {
+    chain.add_load(
+        std::make_shared<mb::UniformLineLoad>(stem.line_load->q, stem.line_load->direction));
+  }
+  if (stem.tip_load) chain.add_load(std::make_shared<mb::TipPointLoad>(stem.tip_load->force));
+  if (is_static) {
+    chain.add_load(std::make_shared<mb::MassProportionalDamping>(
+        mb::relaxation_damping_rate(chain.model())));
+  }
+  mb::ChainState state = mb::rest_state(chain.model());
+  run.rest_tip = mb::centreline_nodes(chain.model(), state).back();
+  if (stem.initial_velocity) {
+    mb::set_first_mode_velocity(chain.model(), stem.initial_velocity->tip_speed,
+                                stem.initial_velocity->direction, state);
+  }
+  chain.start(state, 0.0);
+  return run;
+}
+
+io::StemFrame frame_of(const mb::ChainSystem& chain) {
+  io::StemFrame f;
+  const mb::ChainState s = chain.state();
+  f.nodes = mb::centreline_nodes(chain.model(), s);
+  f.position = s.position;
+  f.velocity = s.velocity;
+  f.angular_velocity = s.angular_velocity;
+  for (const Eigen::Quaterniond& q : s.orientation) {
+    const Eigen::Quaterniond u = q.normalized();
+    f.quaternion.emplace_back(u.w(), u.x(), u.y(), u.z());
+  }
+  for (const mb::Wrench& w : chain.applied_wrenches()) {
+    f.force.push_back(w.force);
+    f.torque.push_back(w.torque);
+  }
+  return f;
+}
+
+// A state that is not finite is a blow-up even if IDA did not notice.
+std::string non_finite_state(const StemRun& stem, double t) {
+  const mb::ChainState s = stem.chain->state();
+  for (std::size_t i = 0; i < s.position.size(); ++i) {
+    if (!s.position[i].allFinite() || !s.velocity[i].allFinite() ||
+        !s.angular_velocity[i].allFinite() || !s.orientation[i].coeffs().allFinite()) {
+      std::ostringstream m;
+      m << "stem '" << stem.name << "': non-finite state of segment " << i << " at t = " << t
+        << " s (the solution blew up; check loads and material values)";
+      return m.str();
+    }
+  }
+  return {};
+}
+
+void print_progress(std::ostream& out, double t, double end, double wall) {
+  const double eta = t > 0.0 ? wall * (end - t) / t : 0.0;
+  out << std::fixed << std::setprecision(4) << "  t = " << t << " / " << end << " s   wall "
+      << std::setprecision(1) << wall << " s   ETA " << eta << " s\n"
+      << std::defaultfloat << std::flush;
+}
+
+void print_relaxation(std::ostream& out, double t, double motion, double tolerance, double wall) {
+  out << std::fixed << std::setprecision(4) << "  t = " << t << " s   motion " << std::scientific
+      << std::setprecision(2) << motion << " (converged below " << tolerance << ")   wall "
+      << std::fixed << std::setprecision(1) << wall << " s\n"
+      << std::defaultfloat << std::flush;
+}
+
+}  // namespace
+
+RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
+  const auto wall_start = Clock::now();
+  auto wall = [&] { return std::chrono::duration<double>(Clock::now() - wall_start).count(); };
+  std::ostream* log = options.progress;
+  const bool is_static = spec.run.mode == casefile::RunSpec::Mode::Static;
+
+  RunSummary summary;
+  std::vector<StemRun> stems;
+  std::vector<io::StemOutputInfo> infos;
+  for (const casefile::StemCaseSpec& stem : spec.stems) {
+    stems.push_back(build_stem(spec, stem));
+    io::StemOutputInfo info;
+    info.name = stem.rod.name;
+    info.segments = stem.rod.segments;
+    info.length = stem.rod.length;
+    info.diameter = stem.rod.section.diameter;
+    info.youngs_modulus = stem.rod.youngs_modulus;
+    info.density = stem.rod.density;
+    infos.push_back(info);
+  }
+
+  io::RunOutput output(options.output_dir, spec.name, infos);
+  auto write = [&](double t) {
+    std::vector<io::StemFrame> frames;
+    for (const StemRun& s : stems) frames.push_back(frame_of(*s.chain));
+    output.write_frame(t, frames);
+    ++summary.frames;
+  };
+  if (log) {
+    *log << "kelp: case '" << spec.name << "' (" << spec.file << "), "
+         << (is_static ? "static equilibrium by dynamic relaxation" : "dynamic") << ", "
+         << stems.size() << " stem(s), end time " << spec.run.end_time << " s\n";
+  }
+  write(0.0);
+
+  double t = 0.0;
+  double last_print = -1.0;
+  int step = 0;
+  try {
+    while (t < spec.run.end_time * (1.0 - 1e-12)) {
+      ++step;
+      const double next = std::min(spec.run.end_time, step * spec.run.output_interval);
+      for (StemRun& s : stems) s.chain->advance_to(next);
+      t = next;
+      for (const StemRun& s : stems) {
+        const std::string bad = non_finite_state(s, t);
+        if (!bad.empty()) throw mb::IntegrationError(bad, t, 0);
+      }
+      write(t);
+      const bool print = log && wall() - last_print >= 1.0;
+      if (print) last_print = wall();
+      if (is_static) {
+        double worst = 0.0;
+        for (const StemRun& s : stems) worst = std::max(worst, s.chain->motion_measure());
+        if (print) print_relaxation(*log, t, worst, spec.run.static_tolerance, wall());
+        if (worst < spec.run.static_tolerance) {
+          summary.static_converged = true;
+          break;
+        }
+      } else if (print) {
+        print_progress(*log, t, spec.run.end_time, wall());
+      }
+    }
+    if (is_static && !summary.static_converged) {
+      double worst = 0.0;
+      for (const StemRun& s : stems) worst = std::max(worst, s.chain->motion_measure());
+      std::ostringstream m;
+      m << "static run did not reach equilibrium by end_time = " << spec.run.end_time
+        << " s: motion measure " << worst << " > tolerance " << spec.run.static_tolerance
+        << ". Raise <run end_time>, or check that the loads admit an equilibrium.";
+      summary.status = RunStatus::Failed;
+      summary.diagnosis = m.str();
+    }
+  } catch (const mb::IntegrationError& e) {
+    summary.status = RunStatus::Failed;
+    summary.diagnosis = e.what();
+  } catch (const std::invalid_argument& e) {
+    summary.status = RunStatus::Failed;
+    summary.diagnosis = e.what();
+  }
+
+  summary.end_time = t;
+  for (const StemRun& s : stems) {
+    StemSummary st;
+    st.name = s.name;
+    st.tip = s.chain->tip();
+    st.tip_displacement = st.tip - s.rest_tip;
+    st.base_reaction = s.chain->base_reaction_force();
+    st.ida_steps = s.chain->stats().steps;
+    st.max_joint_gap = s.chain->max_joint_gap();
+    summary.stems.push_back(st);
+  }
+  output.set_status(summary.status == RunStatus::Completed ? "completed"
+                                                           : "failed: " + summary.diagnosis);
+  output.close();
+  summary.wall_seconds = wall();
+
+  if (log) {
+    if (summary.status == RunStatus::Completed) {
+      *log << std::setprecision(6) << "kelp: completed at t = " << t << " s"
+           << (is_static ? " (static equilibrium reached)" : "") << " in " << std::setprecision(3)
+           << summary.wall_seconds << " s wall, " << summary.frames << " frames\n";
+    } else {
+      *log << std::setprecision(6) << "kelp: FAILED at t = " << t << " s: " << summary.diagnosis << "\n"
+           << "kelp: the output up to t = " << t << " s is complete and readable.\n";
+    }
+    for (const StemSummary& st : summary.stems) {
+      *log << std::setprecision(6) << "  stem '" << st.name << "': tip (" << st.tip.x() << ", "
+           << st.tip.y() << ", " << st.tip.z() << ") m, displacement ("
+           << st.tip_displacement.x() << ", " << st.tip_displacement.y() << ", "
+           << st.tip_displacement.z() << ") m, base reaction (" << st.base_reaction.x() << ", "
+           << st.base_reaction.y() << ", " << st.base_reaction.z() << ") N, " << st.ida_steps
+           << " IDA steps, max joint gap " << st.max_joint_gap << " m\n";
+    }
+    *log << "kelp: results in " << options.output_dir << "/ (results.h5, results.xmf, <stem>_tip.csv)\n";
+  }
+  return summary;
+}
+
+}  // namespace kelp::app
