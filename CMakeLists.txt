@@ -27,6 +27,7 @@ find_package(GTest REQUIRED)
 set(KELP_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python with numpy, matplotlib and h5py")
 
 add_subdirectory(multibody)
+add_subdirectory(hydro)
 add_subdirectory(casefile)
 add_subdirectory(io)
 add_subdirectory(sph)

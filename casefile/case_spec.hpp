@@ -48,6 +48,50 @@ struct BuoyancySpec {
   double fluid_density = 1000.0;  // [kg/m^3]
 };
 
+// Regular second-order Stokes waves along +x (bed at z = 0, still water level at z = depth).
+struct WavesSpec {
+  double height = 0.0;    // H [m]
+  double period = 0.0;    // T [s]
+  double depth = 0.0;     // h [m]
+  double phase_at = 0.0;  // x where the phase is `phase` at t = 0 [m]
+  double phase = 0.0;     // [rad]; 0: a crest at phase_at at t = 0
+};
+
+// Horizontal current U(t) f(z), U(t) = speed + amplitude sin(2 pi t / period + phase).
+struct CurrentSpec {
+  enum class Profile { Uniform, Power };
+  double depth = 0.0;                                    // h [m]
+  double speed = 0.0;                                    // U0 [m/s]
+  double amplitude = 0.0;                                // U1 [m/s]
+  double period = 0.0;                                   // [s]; 0: steady
+  double phase = 0.0;                                    // [rad]
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  // horizontal, unit
+  Profile profile = Profile::Uniform;
+  double exponent = 1.0 / 7.0;  // f(z) = (z / h)^exponent for Profile::Power
+};
+
+// A measured velocity record (CSV, see hydro/flow_field.hpp).
+struct VelocityRecordSpec {
+  std::string file;    // as given
+  std::string path;    // resolved against the case file's directory
+  double depth = 0.0;  // h [m]
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  // of the horizontal velocity
+  int line = 0;
+};
+
+// Reduced-order hydrodynamics: Morison forces and buoyancy in a prescribed flow.
+struct HydrodynamicsSpec {
+  enum class DragLaw { Constant, LuharNepf };
+  double fluid_density = 1000.0;  // [kg/m^3]
+  DragLaw drag = DragLaw::LuharNepf;
+  double cd = 1.95;  // constant C_D [-]
+  double cf = 0.0;   // skin friction C_F [-]
+  double ca = 1.0;   // added-mass coefficient C_A [-]
+  std::optional<WavesSpec> waves;
+  std::optional<CurrentSpec> current;
+  std::optional<VelocityRecordSpec> velocity_record;
+};
+
 struct SolverSpec {
   double rtol = 1e-8;       // IDA relative tolerance [-]
   double atol = 1e-11;      // IDA absolute tolerance on positions [m] (scaled for others)
@@ -68,6 +112,7 @@ struct CaseSpec {
   std::string name;  // case name
   std::optional<GravitySpec> gravity;
   std::optional<BuoyancySpec> buoyancy;
+  std::optional<HydrodynamicsSpec> hydrodynamics;
   SolverSpec solver;
   RunSpec run;
   std::vector<StemCaseSpec> stems;

@@ -368,6 +368,7 @@ class Validator {
           node->line, label,
           "missing required element " + angle(cdef->name) + " (" + occurs_text(cdef->occurs) + ")");
     }
+    check_child_rules(*node, label, first_line);
     return node;
   }
 
@@ -396,10 +397,37 @@ class Validator {
            (allowed.empty() ? std::string("no child elements") : join(allowed)) + ")";
     if (def.parent.empty()) {
       msg +=
-          "; note: kelp today runs multibody-only scenes (stems, loads, gravity, buoyancy), "
+          "; note: kelp today runs multibody-only scenes (stems, loads, gravity, buoyancy, "
+          "prescribed-flow <hydrodynamics>), "
           "fluid elements such as <sph> are not part of the format yet";
     }
     fail(element_line(ce), parent_label, msg);
+  }
+
+  void check_child_rules(const Node& n, const std::string& label,
+                         const std::map<std::string, int>& first_line) const {
+    for (const RuleDef& r : n.def->rules) {
+      if (r.kind != RuleDef::Kind::ExactlyOneChildOf)
+        continue;
+      std::istringstream names(r.a);
+      std::string name;
+      std::vector<std::string> given;
+      std::vector<int> lines;
+      while (names >> name) {
+        const auto it = first_line.find(name);
+        if (it != first_line.end()) {
+          given.push_back(angle(name) + " (line " + std::to_string(it->second) + ")");
+          lines.push_back(it->second);
+        }
+      }
+      if (given.size() == 1)
+        continue;
+      if (given.empty()) {
+        fail(n.line, label, "missing flow element; allowed: " + rule_text(*n.def, r));
+      }
+      fail(*std::max_element(lines.begin(), lines.end()), label,
+           "elements " + join(given) + " are all given; allowed: " + rule_text(*n.def, r));
+    }
   }
 
   static double real_of(const Node& n, const std::string& a) {
@@ -456,6 +484,20 @@ class Validator {
           }
           break;
         }
+        case RuleDef::Kind::ExcludesElement: {
+          const XMLElement* parent = n.xml->Parent() ? n.xml->Parent()->ToElement() : nullptr;
+          const XMLElement* other =
+              parent != nullptr ? parent->FirstChildElement(r.b.c_str()) : nullptr;
+          if (other != nullptr) {
+            fail(element_line(other), label,
+                 "element " + angle(r.b) + " at line " + std::to_string(element_line(other)) +
+                     " may not be given together with " + angle(n.def->name) +
+                     "; allowed: " + rule_text(*n.def, r));
+          }
+          break;
+        }
+        case RuleDef::Kind::ExactlyOneChildOf:
+          break;  // checked once the children are parsed (check_child_rules)
         case RuleDef::Kind::PerpendicularToParent: {
           if (n.parent == nullptr || !n.values.count(r.a) || !n.parent->values.count(r.b))
             break;
@@ -698,6 +740,53 @@ StemCaseSpec build_stem(const Node& n) {
   return s;
 }
 
+HydrodynamicsSpec build_hydrodynamics(const Node& n, const std::string& file) {
+  HydrodynamicsSpec h;
+  h.fluid_density = real_at(n, "fluid_density");
+  h.drag = str_at(n, "drag") == "constant" ? HydrodynamicsSpec::DragLaw::Constant
+                                           : HydrodynamicsSpec::DragLaw::LuharNepf;
+  h.cd = real_at(n, "cd");
+  h.cf = real_at(n, "cf");
+  h.ca = real_at(n, "ca");
+  for (const auto& c : n.children) {
+    const std::string& tag = c->def->name;
+    if (tag == "waves") {
+      WavesSpec w;  // theory: only "stokes2"
+      w.height = real_at(*c, "height");
+      w.period = real_at(*c, "period");
+      w.depth = real_at(*c, "depth");
+      w.phase_at = real_at(*c, "phase_at");
+      w.phase = real_at(*c, "phase");
+      h.waves = w;
+    } else if (tag == "current") {
+      CurrentSpec cs;
+      cs.depth = real_at(*c, "depth");
+      cs.speed = real_at(*c, "speed");
+      cs.amplitude = real_at(*c, "amplitude");
+      cs.period = real_at(*c, "period");
+      cs.phase = real_at(*c, "phase");
+      cs.direction = vec_at(*c, "direction");
+      cs.profile = str_at(*c, "profile") == "power" ? CurrentSpec::Profile::Power
+                                                    : CurrentSpec::Profile::Uniform;
+      cs.exponent = real_at(*c, "exponent");
+      h.current = cs;
+    } else if (tag == "velocity_record") {
+      VelocityRecordSpec r;
+      r.file = trim(str_at(*c, "file"));
+      const std::filesystem::path given(r.file);
+      r.path =
+          given.is_absolute()
+              ? r.file
+              : (std::filesystem::path(file).parent_path() / given).lexically_normal().string();
+      r.depth = real_at(*c, "depth");
+      r.direction = vec_at(*c, "direction");
+      r.line = c->line;
+      h.velocity_record = r;
+    }
+  }
+  return h;
+}
+
 CaseSpec build_case(const Node& root, const std::string& file) {
   CaseSpec spec;
   spec.file = file;
@@ -725,6 +814,8 @@ CaseSpec build_case(const Node& root, const std::string& file) {
       spec.run.static_tolerance = real_at(*c, "tolerance");
     } else if (tag == "stem") {
       spec.stems.push_back(build_stem(*c));
+    } else if (tag == "hydrodynamics") {
+      spec.hydrodynamics = build_hydrodynamics(*c, file);
     }
   }
   return spec;

@@ -136,7 +136,8 @@ std::vector<ElementDef> build_schema() {
   kelp.occurs = Occurs::RequiredOnce;
   kelp.doc =
       "Root element of a case file: one scene of clamped flexible stems, integrated as a "
-      "multibody chain (SPH fluid elements are not part of the format yet).";
+      "multibody chain, optionally in a prescribed flow with Morison hydrodynamics "
+      "(<hydrodynamics>); SPH fluid elements are not part of the format yet.";
   kelp.attrs = {
       name_attr("Case name; used in output file names and reports."),
       text("description", "Free text describing the case."),
@@ -282,6 +283,115 @@ std::vector<ElementDef> build_schema() {
   initial_velocity.rules = {rule(K::PerpendicularToParent, "direction", "direction")};
   s.push_back(initial_velocity);
 
+  const HydrodynamicsSpec hydro_defaults;
+  const WavesSpec waves_defaults;
+  const CurrentSpec current_defaults;
+  ElementDef hydro;
+  hydro.name = "hydrodynamics";
+  hydro.parent = "kelp";
+  hydro.doc =
+      "Reduced-order hydrodynamics: every stem in a prescribed flow (one flow child: <waves>, "
+      "<current> or <velocity_record>) with Morison forces on each segment's submerged part: "
+      "normal drag 1/2 rho C_D D |u_n| u_n, skin friction 1/2 rho C_F pi D |u_t| u_t, inertia "
+      "rho (1 + C_A) A du_n/dt - rho C_A A x''_n, and buoyancy -rho V_submerged g (with "
+      "<gravity>). Relative velocity u - x'; the part above the free surface gets no fluid "
+      "force. No particles are created.";
+  hydro.attrs = {
+      required(word("model", {"morison"},
+                    "morison: Morison-type forces from the prescribed flow kinematics.")),
+      with_default(real("fluid_density", "kg/m^3", greater_than(0.0), "Density rho of the water."),
+                   format_real(hydro_defaults.fluid_density)),
+      with_default(
+          word("drag", {"luhar_nepf", "constant"},
+               "Drag coefficient. luhar_nepf: C_D = max(1.95, 10 KC^(-1/3)) with KC = "
+               "U_w T / D from the flow's oscillation at each segment (1.95 in steady "
+               "flow); constant: C_D = cd."),
+          hydro_defaults.drag == HydrodynamicsSpec::DragLaw::LuharNepf ? "luhar_nepf" : "constant"),
+      with_default(real("cd", "", at_least(0.0), "Constant normal drag coefficient C_D."),
+                   format_real(hydro_defaults.cd)),
+      with_default(real("cf", "", at_least(0.0),
+                        "Tangential skin-friction coefficient C_F (on the perimeter pi D)."),
+                   format_real(hydro_defaults.cf)),
+      with_default(real("ca", "", at_least(0.0),
+                        "Added-mass coefficient C_A (Luhar & Nepf's C_M = 1); inertia "
+                        "coefficient 1 + C_A."),
+                   format_real(hydro_defaults.ca)),
+  };
+  hydro.rules = {
+      RuleDef{K::OnlyWhenWord, "cd", "drag", "constant", ""},
+      rule(K::ExcludesElement, "", "buoyancy", "the hydrodynamics includes the buoyancy"),
+      rule(K::ExactlyOneChildOf, "waves current velocity_record", ""),
+  };
+  s.push_back(hydro);
+
+  ElementDef waves;
+  waves.name = "waves";
+  waves.parent = "hydrodynamics";
+  waves.doc =
+      "Regular waves along +x from second-order Stokes theory; bed at z = 0, still water level "
+      "at z = depth (kelp's world frame, gravity along -z). The dispersion relation uses g = "
+      "|<gravity> acceleration| (9.81 m/s^2 without <gravity> or with a zero vector).";
+  waves.attrs = {
+      with_default(word("theory", {"stokes2"}, "stokes2: second-order Stokes waves."), "stokes2"),
+      required(real("height", "m", greater_than(0.0), "Wave height H (crest to trough).")),
+      required(real("period", "s", greater_than(0.0), "Wave period T.")),
+      required(real("depth", "m", greater_than(0.0), "Still water depth h.")),
+      with_default(real("phase_at", "m", Range{},
+                        "x of the point where the wave phase is 'phase' at t = 0 (e.g. the "
+                        "stem base)."),
+                   format_real(waves_defaults.phase_at)),
+      with_default(real("phase", "rad", Range{},
+                        "Wave phase k (x - phase_at) - omega t + phase at x = phase_at, t = 0; 0: "
+                        "a crest."),
+                   format_real(waves_defaults.phase)),
+  };
+  waves.rules = {rule(K::Less, "height", "depth", "the wave must not dry the bed")};
+  s.push_back(waves);
+
+  ElementDef current;
+  current.name = "current";
+  current.parent = "hydrodynamics";
+  current.doc =
+      "Horizontal current U(t) f(z) with U(t) = speed + amplitude sin(2 pi t / period + phase) "
+      "(steady when period = 0) and the depth profile f(z) = 1 (uniform) or (z / depth)^exponent "
+      "(power); flat free surface at z = depth.";
+  current.attrs = {
+      required(real("depth", "m", greater_than(0.0), "Water depth h (free surface at z = h).")),
+      required(real("speed", "m/s", Range{}, "Steady speed U0.")),
+      with_default(real("amplitude", "m/s", Range{}, "Oscillation amplitude U1."),
+                   format_real(current_defaults.amplitude)),
+      with_default(real("period", "s", at_least(0.0), "Oscillation period; 0: steady."),
+                   format_real(current_defaults.period)),
+      with_default(real("phase", "rad", Range{}, "Oscillation phase."),
+                   format_real(current_defaults.phase)),
+      with_default(vector3("direction", "", true,
+                           "Flow direction, horizontal; nonzero, normalised on parse."),
+                   format_vector(current_defaults.direction)),
+      with_default(word("profile", {"uniform", "power"},
+                        "uniform: f = 1; power: f(z) = (z / depth)^exponent."),
+                   "uniform"),
+      with_default(real("exponent", "", greater_than(0.0), "Power-law profile exponent."),
+                   format_real(current_defaults.exponent)),
+  };
+  current.rules = {RuleDef{K::OnlyWhenWord, "exponent", "profile", "power", ""}};
+  s.push_back(current);
+
+  ElementDef record;
+  record.name = "velocity_record";
+  record.parent = "hydrodynamics";
+  record.doc =
+      "A measured velocity record: CSV with a header 'time,u@Z1,u@Z2,...,w@Z1,...' (Z: height "
+      "above the bed [m]) and one row per time; linear interpolation in time and height, held "
+      "constant outside the heights. The record must cover the run.";
+  record.attrs = {
+      required(text("file", "CSV file, relative to the case file's directory.")),
+      required(real("depth", "m", greater_than(0.0), "Water depth h (free surface at z = h).")),
+      with_default(vector3("direction", "", true,
+                           "Direction of the horizontal velocity u; nonzero, normalised."),
+                   "1 0 0"),
+  };
+  s.push_back(record);
+
   return s;
 }
 
@@ -411,6 +521,17 @@ std::string rule_text(const ElementDef& owner, const RuleDef& rule) {
     case RuleDef::Kind::UniqueAmongSiblings:
       out = "'" + rule.a + "' unique among <" + owner.name + "> elements";
       break;
+    case RuleDef::Kind::ExcludesElement:
+      out = "no <" + rule.b + "> element in <" + owner.parent + ">";
+      break;
+    case RuleDef::Kind::ExactlyOneChildOf: {
+      std::istringstream names(rule.a);
+      std::string n, list;
+      while (names >> n)
+        list += (list.empty() ? "<" : ", <") + n + ">";
+      out = "exactly one of " + list + " inside <" + owner.name + ">";
+      break;
+    }
   }
   if (!rule.why.empty())
     out += " (" + rule.why + ")";

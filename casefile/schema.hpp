@@ -54,6 +54,8 @@ struct RuleDef {
     RequiresElement,        // element b must be present in the same parent
     PerpendicularToParent,  // vector a is perpendicular to the parent's vector b
     UniqueAmongSiblings,    // attribute a differs between all siblings of this element name
+    ExcludesElement,        // element b must not be present in the same parent
+    ExactlyOneChildOf,      // exactly one of the child elements listed in a (space-separated)
   };
   Kind kind;
   std::string a;

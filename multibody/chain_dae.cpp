@@ -158,6 +158,12 @@ void ChainDae::kinematics(const double* y, std::vector<BodyKinematics>& bodies) 
   }
 }
 
+std::vector<BodyKinematics> ChainDae::kinematics_of(const double* y) const {
+  std::vector<BodyKinematics> bodies(model_.size());
+  kinematics(y, bodies);
+  return bodies;
+}
+
 Matrix3d ChainDae::parent_rotation(int joint, const std::vector<BodyKinematics>& bodies) const {
   const int p = model_.joints[joint].parent;
   return p < 0 ? model_.ground_orientation.toRotationMatrix() : bodies[p].rotation;
@@ -183,12 +189,25 @@ void ChainDae::add_joint_torques(const std::vector<BodyKinematics>& bodies,
   }
 }
 
+bool ChainDae::added_mass(double t, const std::vector<BodyKinematics>& bodies,
+                          std::vector<Matrix3d>& out) const {
+  if (mass_loads_ == 0)
+    return false;
+  out.assign(model_.size(), Matrix3d::Zero());
+  for (const auto& load : loads_) {
+    if (load->adds_mass())
+      load->add_added_mass(t, model_, bodies, out);
+  }
+  return true;
+}
+
 int ChainDae::residual(double t, const double* y, const double* yp, double* F) {
   const int n = model_.size();
   kinematics(y, bodies_);
   for (Wrench& w : wrenches_) w = Wrench{};
   add_joint_torques(bodies_, wrenches_);
   for (const auto& load : loads_) load->add_to(t, model_, bodies_, wrenches_);
+  const bool has_added_mass = added_mass(t, bodies_, added_mass_);
   for (int j = 0; j < n; ++j) {
     if (!wrenches_[j].force.allFinite() || !wrenches_[j].torque.allFinite()) {
       if (!bodies_[j].rotation.allFinite() || !bodies_[j].position.allFinite()) return 1;
@@ -240,7 +259,11 @@ int ChainDae::residual(double t, const double* y, const double* yp, double* F) {
     const Vector4d rq = qdot - 0.5 * omega_times_quaternion(omega_stab, q) + yb[kNorm] * q;
     for (int k = 0; k < 4; ++k) Fb[kQuaternion + k] = rq[k];
 
-    put3(Fb + kVelocity, seg.mass * v3(ypb + kVelocity) - wrenches_[j].force + lambda - lambda_next);
+    const Vector3d momentum_rate =
+        has_added_mass
+            ? Vector3d(seg.mass * v3(ypb + kVelocity) + added_mass_[j] * v3(ypb + kVelocity))
+            : Vector3d(seg.mass * v3(ypb + kVelocity));
+    put3(Fb + kVelocity, momentum_rate - wrenches_[j].force + lambda - lambda_next);
     const Matrix3d Iw = world_inertia(seg, c.rotation);
     const Vector3d& w = c.angular_velocity;
     put3(Fb + kOmega, Iw * v3(ypb + kOmega) + w.cross(Iw * w) - wrenches_[j].torque +
@@ -257,6 +280,8 @@ void ChainDae::consistent_initial_values(double t, double* y, double* yp) {
   std::vector<Wrench> w(n);
   add_joint_torques(bodies, w);
   for (const auto& load : loads_) load->add_to(t, model_, bodies, w);
+  std::vector<Matrix3d> added(n, Matrix3d::Zero());
+  added_mass(t, bodies, added);
 
   // Unknowns: accelerations (v'_j, w'_j) at 6j, reactions lambda_j at 6n + 3j.
   const int size = 9 * n;
@@ -275,7 +300,7 @@ void ChainDae::consistent_initial_values(double t, double* y, double* yp) {
     const Matrix3d Iw = world_inertia(seg, R);
     const Vector3d sc = R * model_.joints[j].child_anchor;
     const int row = 6 * j;
-    add_block(row, 6 * j, seg.mass * I3);
+    add_block(row, 6 * j, seg.mass * I3 + added[j]);
     add_block(row + 3, 6 * j + 3, Iw);
     add_block(row, 6 * n + 3 * j, I3);
     add_block(row + 3, 6 * n + 3 * j, skew(sc));
@@ -327,19 +352,24 @@ void ChainDae::consistent_initial_values(double t, double* y, double* yp) {
   }
 }
 
-std::vector<Wrench> ChainDae::external_wrenches(double t, const double* y) const {
-  std::vector<BodyKinematics> bodies(model_.size());
-  kinematics(y, bodies);
+std::vector<Wrench> ChainDae::external_wrenches(double t, const double* y,
+                                                const double* yp) const {
+  const std::vector<BodyKinematics> bodies = kinematics_of(y);
   std::vector<Wrench> w(model_.size());
   for (const auto& load : loads_) {
     if (!load->is_numerical()) load->add_to(t, model_, bodies, w);
+  }
+  std::vector<Matrix3d> added;
+  if (yp != nullptr && added_mass(t, bodies, added)) {
+    for (int j = 0; j < model_.size(); ++j) {
+      w[j].force -= added[j] * v3(yp + kBlock * j + kVelocity);
+    }
   }
   return w;
 }
 
 double ChainDae::kinetic_energy(const double* y) const {
-  std::vector<BodyKinematics> bodies(model_.size());
-  kinematics(y, bodies);
+  const std::vector<BodyKinematics> bodies = kinematics_of(y);
   double e = 0.0;
   for (int j = 0; j < model_.size(); ++j) {
     const Segment& s = model_.segments[j];
@@ -351,8 +381,7 @@ double ChainDae::kinetic_energy(const double* y) const {
 }
 
 double ChainDae::elastic_energy(const double* y) const {
-  std::vector<BodyKinematics> bodies(model_.size());
-  kinematics(y, bodies);
+  const std::vector<BodyKinematics> bodies = kinematics_of(y);
   double e = 0.0;
   for (int j = 0; j < model_.size(); ++j) {
     const Joint& joint = model_.joints[j];
@@ -365,16 +394,14 @@ double ChainDae::elastic_energy(const double* y) const {
 }
 
 double ChainDae::load_potential_energy(const double* y) const {
-  std::vector<BodyKinematics> bodies(model_.size());
-  kinematics(y, bodies);
+  const std::vector<BodyKinematics> bodies = kinematics_of(y);
   double e = 0.0;
   for (const auto& load : loads_) e += load->potential_energy(model_, bodies);
   return e;
 }
 
 double ChainDae::max_joint_gap(const double* y) const {
-  std::vector<BodyKinematics> bodies(model_.size());
-  kinematics(y, bodies);
+  const std::vector<BodyKinematics> bodies = kinematics_of(y);
   double gap = 0.0;
   for (int j = 0; j < model_.size(); ++j) {
     const Joint& joint = model_.joints[j];

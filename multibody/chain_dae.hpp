@@ -9,8 +9,9 @@
 //   w_j (3)       angular velocity, world frame       [differential]
 //   nu_j (1)      multiplier of |q_j| = 1              [algebraic, zero on the exact solution]
 // Equations (same order): position constraint Phi_j = 0, velocity constraint dPhi_j/dt = 0,
-// r' = v - J_v^T mu, q' = 1/2 (w - J_w^T mu) * q - nu q, m v' = f + J_v^T lambda,
-// I w' + w x I w = tau + J_w^T lambda, |q|^2 - 1 = 0. See docs/CHAIN_DAE.md.
+// r' = v - J_v^T mu, q' = 1/2 (w - J_w^T mu) * q - nu q, (m + M_add) v' = f + J_v^T lambda,
+// I w' + w x I w = tau + J_w^T lambda, |q|^2 - 1 = 0 (M_add: fluid added mass of loads that
+// declare one, Load::adds_mass; absent, the rows are m v'). See docs/ROD_MODEL.md.
 #pragma once
 
 #include <memory>
@@ -51,8 +52,15 @@ class ChainDae : public DaeSystem {
   std::string failure_reason() const override { return failure_; }
   double initial_step_hint() const override;
 
-  void add_load(std::shared_ptr<const Load> load) { loads_.push_back(std::move(load)); }
-  void clear_loads() { loads_.clear(); }
+  void add_load(std::shared_ptr<const Load> load) {
+    if (load->adds_mass())
+      ++mass_loads_;
+    loads_.push_back(std::move(load));
+  }
+  void clear_loads() {
+    loads_.clear();
+    mass_loads_ = 0;
+  }
   const std::vector<std::shared_ptr<const Load>>& loads() const { return loads_; }
   const ChainModel& model() const { return model_; }
 
@@ -66,7 +74,10 @@ class ChainDae : public DaeSystem {
   void consistent_initial_values(double t, double* y, double* yp);
 
   // Applied external wrenches: every physical load, no joint springs, no relaxation drag.
-  std::vector<Wrench> external_wrenches(double t, const double* y) const;
+  // With yp given, the added-mass reaction -M_add v' of loads that add mass is included (the
+  // whole fluid force); without, or when no load adds mass, it is not.
+  std::vector<Wrench> external_wrenches(double t, const double* y,
+                                        const double* yp = nullptr) const;
   // Energies [J] of the state in y.
   double kinetic_energy(const double* y) const;
   double elastic_energy(const double* y) const;
@@ -80,15 +91,22 @@ class ChainDae : public DaeSystem {
 
  private:
   void kinematics(const double* y, std::vector<BodyKinematics>& bodies) const;
+  std::vector<BodyKinematics> kinematics_of(const double* y) const;
   // Joint spring-damper torques added to wrench.torque (internal, action = reaction).
   void add_joint_torques(const std::vector<BodyKinematics>& bodies, std::vector<Wrench>& w) const;
   Eigen::Matrix3d parent_rotation(int joint, const std::vector<BodyKinematics>& bodies) const;
+  // Sum of the loads' added masses per segment into `out` (zeroed first); false, and `out`
+  // untouched, when no load adds mass.
+  bool added_mass(double t, const std::vector<BodyKinematics>& bodies,
+                  std::vector<Eigen::Matrix3d>& out) const;
 
   ChainModel model_;
   double atol_position_;
   double force_scale_;  // EI / L^2 [N]
   double time_scale_;   // 1 / omega_1 [s]
   std::vector<std::shared_ptr<const Load>> loads_;
+  int mass_loads_ = 0;  // loads with adds_mass()
+  mutable std::vector<Eigen::Matrix3d> added_mass_;
   mutable std::vector<BodyKinematics> bodies_;
   mutable std::vector<Wrench> wrenches_;
   std::string failure_;

@@ -65,7 +65,7 @@ std::vector<Eigen::Vector3d> ChainSystem::nodes() const {
 Eigen::Vector3d ChainSystem::tip() const { return nodes().back(); }
 
 std::vector<Wrench> ChainSystem::applied_wrenches() const {
-  return dae_.external_wrenches(time(), integrator_.y());
+  return dae_.external_wrenches(time(), integrator_.y(), integrator_.yp());
 }
 
 Eigen::Vector3d ChainSystem::base_reaction_force() const {

@@ -47,7 +47,9 @@ class ChainSystem {
   ChainState state() const;
   std::vector<Eigen::Vector3d> nodes() const;  // base, joints, tip (N+1)
   Eigen::Vector3d tip() const;
-  std::vector<Wrench> applied_wrenches() const;  // physical loads only (no springs, no drag)
+  // Physical loads only (no springs, no relaxation drag), including the added-mass reaction
+  // -M_add v' of loads that add mass (so a Morison load reports the whole fluid force).
+  std::vector<Wrench> applied_wrenches() const;
   Eigen::Vector3d base_reaction_force() const;   // force the clamp exerts on the stem [N]
   // Largest |v| T1 + |a| T1^2 over the segments, divided by L: zero at rest (T1 = 1/omega_1).
   double motion_measure() const;

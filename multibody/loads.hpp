@@ -41,6 +41,14 @@ class Load {
   // True for numerical devices (relaxation drag) that are not physical loads: they are left
   // out of the applied loads reported in the output.
   virtual bool is_numerical() const { return false; }
+  // Loads whose force contains a term -M_add a (the added mass of the surrounding fluid) return
+  // true and add M_add [kg] (world frame, per segment, acting on the centre-of-mass
+  // acceleration) in add_added_mass(); the chain then integrates (m I + sum M_add) v' = f.
+  // Chains without such a load keep the plain m v' rows.
+  virtual bool adds_mass() const { return false; }
+  virtual void add_added_mass(double /*time*/, const ChainModel& /*model*/,
+                              const std::vector<BodyKinematics>& /*bodies*/,
+                              std::vector<Eigen::Matrix3d>& /*translational*/) const {}
 };
 
 // The stem's own weight m g on every segment.

@@ -1,1 +1,12 @@
-# sph/: the weakly-compressible SPH fluid solver (issue "SPH fluid solver"); nothing built yet.
+# sph/: kelp_sph, the weakly-compressible SPH fluid solver (programmatic API; see docs/SPH.md).
+add_library(kelp_sph
+  neighbour_grid.cpp
+  model.cpp
+  interaction.cpp
+  time_step.cpp
+  guards.cpp
+  simulation.cpp
+  geometry.cpp
+)
+target_include_directories(kelp_sph PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kelp_sph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE kelp_warnings)

@@ -122,6 +122,9 @@ int main(int argc, char** argv) {
       if (args.quiet) std::cerr << "kelp: run failed: " << summary.diagnosis << "\n";
       return kExitRunFailed;
     }
+  } catch (const kelp::casefile::CaseError& e) {
+    std::cerr << "kelp: error: " << e.what() << "\n";  // e.g. an unreadable velocity record
+    return kExitCase;
   } catch (const kelp::io::OutputError& e) {
     std::cerr << "kelp: output error: " << e.what() << "\n";
     return kExitOutput;

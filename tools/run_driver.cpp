@@ -9,6 +9,10 @@
 #include <ostream>
 #include <sstream>
 
+#include "casefile/parser.hpp"
+#include "hydro/flow_field.hpp"
+#include "hydro/morison_load.hpp"
+#include "hydro/wave_theory.hpp"
 #include "io/run_output.hpp"
 #include "multibody/chain_system.hpp"
 
@@ -34,8 +38,57 @@ mb::ChainOptions chain_options(const casefile::SolverSpec& solver) {
   return o;
 }
 
+// The prescribed flow of a case's <hydrodynamics>. Throws casefile::CaseError for a velocity
+// record that cannot be read or does not cover the run.
+std::shared_ptr<const hydro::FlowField> make_flow(const casefile::CaseSpec& spec) {
+  const casefile::HydrodynamicsSpec& h = *spec.hydrodynamics;
+  if (h.waves) {
+    const double g = spec.gravity ? spec.gravity->acceleration.norm() : hydro::kStandardGravity;
+    return std::make_shared<hydro::StokesWaves>(hydro::StokesWave(
+        h.waves->height, h.waves->period, h.waves->depth, g > 0.0 ? g : hydro::kStandardGravity,
+        h.waves->phase_at, h.waves->phase));
+  }
+  if (h.current) {
+    const casefile::CurrentSpec& c = *h.current;
+    hydro::CurrentParams p;
+    p.depth = c.depth;
+    p.speed = c.speed;
+    p.amplitude = c.amplitude;
+    p.period = c.period;
+    p.phase = c.phase;
+    p.direction = c.direction;
+    p.profile = c.profile == casefile::CurrentSpec::Profile::Power
+                    ? hydro::CurrentParams::Profile::Power
+                    : hydro::CurrentParams::Profile::Uniform;
+    p.exponent = c.exponent;
+    try {
+      return std::make_shared<hydro::UniformCurrent>(p);
+    } catch (const std::invalid_argument& e) {
+      throw casefile::CaseError(spec.file + ": <current>: " + e.what());
+    }
+  }
+  const casefile::VelocityRecordSpec& r = *h.velocity_record;
+  const std::string where = spec.file + ":" + std::to_string(r.line) + ": <velocity_record>: ";
+  try {
+    auto record = std::make_shared<hydro::MeasuredRecord>(
+        hydro::MeasuredRecord::from_file(r.path, r.depth, r.direction));
+    if (record->start_time() > 0.0 || record->end_time() < spec.run.end_time) {
+      std::ostringstream m;
+      m << where << "file '" << r.file << "' covers t = " << record->start_time() << " to "
+        << record->end_time() << " s; the run needs 0 to " << spec.run.end_time << " s";
+      throw casefile::CaseError(m.str());
+    }
+    return record;
+  } catch (const std::runtime_error& e) {
+    if (dynamic_cast<const casefile::CaseError*>(&e))
+      throw;
+    throw casefile::CaseError(where + e.what());
+  }
+}
+
 // Builds one stem with exactly the loads its case declares.
-StemRun build_stem(const casefile::CaseSpec& spec, const casefile::StemCaseSpec& stem) {
+StemRun build_stem(const casefile::CaseSpec& spec, const casefile::StemCaseSpec& stem,
+                   const std::shared_ptr<const hydro::FlowField>& flow) {
   StemRun run;
   run.name = stem.rod.name;
   const bool is_static = spec.run.mode == casefile::RunSpec::Mode::Static;
@@ -50,6 +103,21 @@ StemRun build_stem(const casefile::CaseSpec& spec, const casefile::StemCaseSpec&
       chain.add_load(std::make_shared<mb::BuoyancyLoad>(spec.buoyancy->fluid_density,
                                                          spec.gravity->acceleration));
     }
+  }
+  if (flow) {
+    // Morison forces and the buoyancy of the submerged part (so no plain BuoyancyLoad: the
+    // schema refuses <buoyancy> with <hydrodynamics>).
+    const casefile::HydrodynamicsSpec& h = *spec.hydrodynamics;
+    hydro::MorisonParams p;
+    p.fluid_density = h.fluid_density;
+    p.drag_law = h.drag == casefile::HydrodynamicsSpec::DragLaw::Constant
+                     ? hydro::MorisonParams::DragLaw::Constant
+                     : hydro::MorisonParams::DragLaw::LuharNepf;
+    p.cd = h.cd;
+    p.cf = h.cf;
+    p.ca = h.ca;
+    p.gravity = spec.gravity ? spec.gravity->acceleration : Eigen::Vector3d::Zero();
+    chain.add_load(std::make_shared<hydro::MorisonLoad>(flow, p));
   }
   if (stem.line_load) {
     chain.add_load(
@@ -128,8 +196,10 @@ RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
   RunSummary summary;
   std::vector<StemRun> stems;
   std::vector<io::StemOutputInfo> infos;
+  const std::shared_ptr<const hydro::FlowField> flow =
+      spec.hydrodynamics ? make_flow(spec) : nullptr;
   for (const casefile::StemCaseSpec& stem : spec.stems) {
-    stems.push_back(build_stem(spec, stem));
+    stems.push_back(build_stem(spec, stem, flow));
     io::StemOutputInfo info;
     info.name = stem.rod.name;
     info.segments = stem.rod.segments;
@@ -222,7 +292,8 @@ RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
            << (is_static ? " (static equilibrium reached)" : "") << " in " << std::setprecision(3)
            << summary.wall_seconds << " s wall, " << summary.frames << " frames\n";
     } else {
-      *log << std::setprecision(6) << "kelp: FAILED at t = " << t << " s: " << summary.diagnosis << "\n"
+      *log << std::setprecision(6) << "kelp: FAILED after the last complete output (t = " << t
+           << " s): " << summary.diagnosis << "\n"
            << "kelp: the output up to t = " << t << " s is complete and readable.\n";
     }
     for (const StemSummary& st : summary.stems) {

@@ -4,6 +4,7 @@ add_executable(test_casefile
   test_errors.cpp
   test_overrides.cpp
   test_reference.cpp
+  test_hydrodynamics.cpp
 )
 target_link_libraries(test_casefile PRIVATE kelp_casefile kelp_warnings GTest::gtest_main)
 target_compile_definitions(test_casefile PRIVATE

@@ -1,0 +1,8 @@
+# kelp_hydro: reduced-order hydrodynamics (wave theory, prescribed flow fields, Morison load).
+add_library(kelp_hydro
+  wave_theory.cpp
+  flow_field.cpp
+  morison_load.cpp
+)
+target_include_directories(kelp_hydro PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kelp_hydro PUBLIC kelp_multibody Eigen3::Eigen PRIVATE kelp_warnings)

@@ -1,0 +1,117 @@
+// Cell-linked neighbour search: cells of size >= 2h over a box domain, periodic per axis.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "sph/types.hpp"
+
+namespace kelp::sph {
+
+// The simulation box. Particles must stay inside it on non-periodic axes (a guard checks);
+// on periodic axes positions are wrapped into [lo, hi).
+template <int D>
+struct Domain {
+  Vec<D> lo = Vec<D>::Zero();
+  Vec<D> hi = Vec<D>::Ones();
+  std::array<bool, D> periodic{};  // all false by default
+};
+
+template <int D>
+class CellGrid {
+ public:
+  // Cells are at least `min_cell` wide (2h for SPH). A periodic axis needs >= 3 cells.
+  CellGrid(const Domain<D>& domain, Real min_cell);
+
+  // Bins the positions (stable counting sort by linear cell index).
+  void build(const std::vector<Vec<D>>& pos);
+
+  // Particle slots in cell order (a permutation of 0..n-1); after ParticleSet::permute(order())
+  // and a rebuild it is the identity.
+  const std::vector<std::size_t>& order() const { return sorted_; }
+
+  const Domain<D>& domain() const { return domain_; }
+  const std::array<int, D>& cells() const { return ncell_; }
+  Real cell_size(int axis) const { return csize_[axis]; }
+
+  // x_a - x_b, nearest periodic image on periodic axes.
+  Vec<D> displacement(const Vec<D>& a, const Vec<D>& b) const {
+    Vec<D> d = a - b;
+    for (int k = 0; k < D; ++k) {
+      if (!domain_.periodic[k])
+        continue;
+      // Both positions lie in [lo, hi), so one shift gives the nearest image.
+      if (d[k] > 0.5 * length_[k]) {
+        d[k] -= length_[k];
+      } else if (d[k] < -0.5 * length_[k]) {
+        d[k] += length_[k];
+      }
+    }
+    return d;
+  }
+
+  // Wraps a position into [lo, hi) on periodic axes.
+  void wrap(Vec<D>& x) const {
+    for (int k = 0; k < D; ++k) {
+      if (!domain_.periodic[k])
+        continue;
+      x[k] -= length_[k] * std::floor((x[k] - domain_.lo[k]) / length_[k]);
+      if (x[k] >= domain_.hi[k])
+        x[k] = domain_.lo[k];  // round-off at the upper edge
+    }
+  }
+
+  // Calls f(j, x_i - x_j, |x_i - x_j|^2) for every particle j (j != i included or not: all
+  // candidates, i itself too) in the 3^D cells around i's cell. The caller filters by radius.
+  template <class F>
+  void for_each_candidate(std::size_t i, const std::vector<Vec<D>>& pos, F&& f) const {
+    const std::array<int, D>& ci = cell_of_slot_[i];
+    const Vec<D>& xi = pos[i];
+    int n_off = 1;
+    for (int k = 0; k < D; ++k)
+      n_off *= 3;
+    for (int o = 0; o < n_off; ++o) {
+      int rem = o;
+      long lin = 0;
+      long stride = 1;
+      bool skip = false;
+      for (int k = 0; k < D; ++k) {
+        int c = ci[k] + (rem % 3) - 1;
+        rem /= 3;
+        if (c < 0 || c >= ncell_[k]) {
+          if (!domain_.periodic[k]) {
+            skip = true;
+            break;
+          }
+          c = (c + ncell_[k]) % ncell_[k];
+        }
+        lin += c * stride;
+        stride *= ncell_[k];
+      }
+      if (skip)
+        continue;
+      const std::size_t end = start_[lin + 1];
+      for (std::size_t s = start_[lin]; s < end; ++s) {
+        const std::size_t j = sorted_[s];
+        const Vec<D> d = any_periodic_ ? displacement(xi, pos[j]) : Vec<D>(xi - pos[j]);
+        f(j, d, d.squaredNorm());
+      }
+    }
+  }
+
+ private:
+  std::array<int, D> cell_index(const Vec<D>& x) const;
+
+  Domain<D> domain_;
+  bool any_periodic_ = false;
+  std::array<int, D> ncell_{};
+  Vec<D> csize_;
+  Vec<D> length_;
+  std::vector<std::size_t> start_;   // size ncells + 1
+  std::vector<std::size_t> sorted_;  // slots in cell order
+  std::vector<std::array<int, D>> cell_of_slot_;
+};
+
+}  // namespace kelp::sph

@@ -1,0 +1,194 @@
+// The SPH time loop: symplectic predictor-corrector (default) and Verlet, DBC boundaries.
+#include "sph/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace kelp::sph {
+
+template <int D>
+Simulation<D>::Simulation(ParticleSet<D> particles, const FluidOptions<D>& options,
+                          const Domain<D>& domain)
+    : model_(make_fluid_model(options)), p_(std::move(particles)), grid_(domain, 2.0 * model_.h) {
+  vel_prev_ = p_.vel;
+  rho_prev_ = p_.rho;
+  reorder();
+}
+
+template <int D>
+void Simulation<D>::set_motion(int group, ImposedMotion<D> motion) {
+  if (!motion.displacement || !motion.velocity) {
+    throw std::invalid_argument("Simulation::set_motion: displacement and velocity are needed");
+  }
+  motions_[group] = std::move(motion);
+}
+
+template <int D>
+std::vector<Real> Simulation<D>::pressures() const {
+  std::vector<Real> out(p_.size());
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    out[i] = model_.eos.pressure(p_.rho[i]);
+  return out;
+}
+
+template <int D>
+Real Simulation<D>::total_mass() const {
+  Real m = 0;
+  for (Real x : p_.mass)
+    m += x;
+  return m;
+}
+
+template <int D>
+void Simulation<D>::reorder() {
+  grid_.build(p_.pos);
+  const std::vector<std::size_t> order = grid_.order();
+  p_.permute(order);
+  apply_permutation(vel_prev_, order);
+  apply_permutation(rho_prev_, order);
+}
+
+template <int D>
+void Simulation<D>::evaluate(Real t) {
+  grid_.build(p_.pos);
+  compute_rates(p_, grid_, model_, rates_);
+  interactions_ += rates_.interactions;
+  check_rates(p_, rates_, StepContext{t, steps_, steps_ > 0 ? &dt_ : nullptr, true});
+}
+
+template <int D>
+void Simulation<D>::impose_motion(Real t) {
+  if (motions_.empty())
+    return;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.kind[i] != ParticleKind::MovingBoundary)
+      continue;
+    auto it = motions_.find(p_.group[i]);
+    if (it == motions_.end())
+      continue;
+    p_.pos[i] = p_.pos0[i] + it->second.displacement(t);
+    p_.vel[i] = it->second.velocity(t);
+  }
+}
+
+template <int D>
+void Simulation<D>::wrap_periodic() {
+  for (auto& x : p_.pos)
+    grid_.wrap(x);
+}
+
+// DBC: boundary density is kept >= rho0 so that boundaries never attract fluid (DualSPHysics).
+template <int D>
+void Simulation<D>::clamp_boundary_density(std::size_t i) {
+  if (p_.rho[i] < model_.eos.rho0)
+    p_.rho[i] = model_.eos.rho0;
+}
+
+// Symplectic position-Verlet predictor-corrector (Leimkuhler 1996, as in DualSPHysics):
+//   predictor (dt/2): rho, v, x from the rates at t^n
+//   corrector (dt):   v^{n+1} = v^n + dt a^{n+1/2}, x^{n+1} = x^n + dt (v^n + v^{n+1})/2,
+//                     rho^{n+1} = rho^n (2 - eps)/(2 + eps), eps = -(drho/rho)^{n+1/2} dt
+template <int D>
+void Simulation<D>::symplectic_step(Real dt) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p_.size());
+  const std::vector<Vec<D>> x0 = p_.pos, v0 = p_.vel;
+  const std::vector<Real> r0 = p_.rho;
+  const Real half = 0.5 * dt;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    p_.rho[i] = r0[i] + half * rates_.drho[i];
+    if (is_fluid(p_.kind[i])) {
+      p_.vel[i] = v0[i] + half * rates_.acc[i];
+      p_.pos[i] = x0[i] + half * v0[i];
+    } else {
+      clamp_boundary_density(static_cast<std::size_t>(i));
+    }
+  }
+  impose_motion(time_ + half);
+  wrap_periodic();
+  evaluate(time_ + half);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Real eps = -rates_.drho[i] / p_.rho[i] * dt;
+    p_.rho[i] = r0[i] * (2.0 - eps) / (2.0 + eps);
+    if (is_fluid(p_.kind[i])) {
+      p_.vel[i] = v0[i] + dt * rates_.acc[i];
+      p_.pos[i] = x0[i] + half * (v0[i] + p_.vel[i]);
+    } else {
+      clamp_boundary_density(static_cast<std::size_t>(i));
+    }
+  }
+  impose_motion(time_ + dt);
+  wrap_periodic();
+}
+
+// Verlet (Verlet 1967, as in DualSPHysics): x^{n+1} = x^n + dt v^n + dt^2/2 a^n,
+// v^{n+1} = v^{n-1} + 2 dt a^n, rho^{n+1} = rho^{n-1} + 2 dt drho^n; every
+// verlet_euler_every-th step uses v^n + dt a^n and rho^n + dt drho^n to decouple the two
+// leapfrog sequences.
+template <int D>
+void Simulation<D>::verlet_step(Real dt) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p_.size());
+  ++verlet_count_;
+  const bool euler = verlet_count_ >= model_.opt.verlet_euler_every;
+  if (euler)
+    verlet_count_ = 0;
+  const Real dt2 = 0.5 * dt * dt;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Vec<D> v = p_.vel[i];
+    const Real rho = p_.rho[i];
+    p_.rho[i] = euler ? rho + dt * rates_.drho[i] : rho_prev_[i] + 2.0 * dt * rates_.drho[i];
+    if (is_fluid(p_.kind[i])) {
+      p_.pos[i] += dt * v + dt2 * rates_.acc[i];
+      p_.vel[i] =
+          euler ? Vec<D>(v + dt * rates_.acc[i]) : Vec<D>(vel_prev_[i] + 2.0 * dt * rates_.acc[i]);
+    } else {
+      clamp_boundary_density(static_cast<std::size_t>(i));
+    }
+    vel_prev_[i] = v;
+    rho_prev_[i] = rho;
+  }
+  impose_motion(time_ + dt);
+  wrap_periodic();
+}
+
+// One time step: reorder by cell, rates at t^n, dt from the CFL condition, advance, guards.
+template <int D>
+void Simulation<D>::step(Real dt_cap) {
+  if (steps_ % model_.opt.reorder_every == 0)
+    reorder();
+  evaluate(time_);
+  dt_ = choose_dt(p_, rates_, model_);
+  const StepContext ctx{time_, steps_, &dt_};
+  check_dt(p_, rates_, model_, ctx);
+  const Real dt = dt_cap > 0 ? std::min(dt_.dt, dt_cap) : dt_.dt;
+  if (model_.opt.scheme == TimeScheme::Symplectic) {
+    symplectic_step(dt);
+  } else {
+    verlet_step(dt);
+  }
+  check_state(p_, grid_.domain(), ctx);
+  time_ += dt;
+  ++steps_;
+}
+
+template <int D>
+void Simulation<D>::advance_to(Real t_end) {
+  while (time_ < t_end) {
+    const Real left = t_end - time_;
+    // Avoid a last sliver step: split the remainder when it is under 1.5 dt.
+    Real cap = left;
+    if (dt_.dt > 0 && left < 1.5 * dt_.dt && left > dt_.dt)
+      cap = 0.5 * left;
+    step(cap);
+    if (t_end - time_ < 1e-12 * std::max(Real(1), t_end))
+      time_ = t_end;
+  }
+}
+
+template class Simulation<2>;
+template class Simulation<3>;
+
+}  // namespace kelp::sph

@@ -1,0 +1,15 @@
+# tests/sph: SPH solver suite (kernels, neighbour search, guards, schemes, still water, dam
+# break). Sized for CI: well under 90 s in total in Release on one core.
+add_executable(test_sph
+  test_kernel.cpp
+  test_neighbours.cpp
+  test_guards.cpp
+  test_schemes.cpp
+  test_still_water.cpp
+  test_dam_break.cpp
+)
+target_link_libraries(test_sph PRIVATE GTest::gtest_main kelp_sph kelp_warnings)
+target_compile_definitions(test_sph PRIVATE KELP_SPH_TEST_DATA="${KELP_TEST_DATA}/sph")
+# One OpenMP thread per test (ctest runs tests in parallel); the thread-count test sets its own.
+gtest_discover_tests(test_sph PROPERTIES LABELS sph ENVIRONMENT OMP_NUM_THREADS=1
+                     DISCOVERY_TIMEOUT 60)

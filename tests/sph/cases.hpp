@@ -1,0 +1,41 @@
+// Shared test scenes for tests/sph: 2D still-water tank and 2D dam break, built with the API.
+#pragma once
+
+#include "sph/geometry.hpp"
+#include "sph/simulation.hpp"
+
+namespace kelp::sph::test {
+
+// 2D open tank [0, length] x [0, ...], water depth `depth`, 3 boundary layers, hydrostatic
+// initial density for fluid and walls.
+inline Simulation<2> still_tank(Real dp, Real length, Real depth, FluidOptions<2> opt) {
+  opt.dp = dp;
+  opt.h_swl = depth;
+  ParticleSet<2> p;
+  add_box<2>(p, ParticleKind::Fluid, {Vec<2>(0, 0), Vec<2>(length, depth)}, dp, opt.rho0);
+  add_tank<2>(p, {Vec<2>(0, 0), Vec<2>(length, depth + 4 * dp)}, dp, opt.rho0, 3);
+  const FluidModel<2> m = make_fluid_model(opt);
+  set_hydrostatic_density<2>(p, ParticleKind::Fluid, depth, opt.rho0, opt.gamma, m.c0, 9.81);
+  set_hydrostatic_density<2>(p, ParticleKind::FixedBoundary, depth, opt.rho0, opt.gamma, m.c0,
+                             9.81);
+  Domain<2> dom;
+  dom.lo = Vec<2>(-4 * dp, -4 * dp);
+  dom.hi = Vec<2>(length + 4 * dp, 2 * depth);
+  return Simulation<2>(std::move(p), opt, dom);
+}
+
+// 2D dam break (Martin & Moyce n^2 = 2 / Koshizuka & Oka): column width L, height 2L at the
+// left wall of a tank 5L long; walls 2.5L high.
+inline Simulation<2> dam_break(Real width, Real dp, FluidOptions<2> opt) {
+  opt.dp = dp;
+  opt.h_swl = 2 * width;
+  ParticleSet<2> p;
+  add_box<2>(p, ParticleKind::Fluid, {Vec<2>(0, 0), Vec<2>(width, 2 * width)}, dp, opt.rho0);
+  add_tank<2>(p, {Vec<2>(0, 0), Vec<2>(5 * width, 2.5 * width)}, dp, opt.rho0, 3);
+  Domain<2> dom;
+  dom.lo = Vec<2>(-4 * dp, -4 * dp);
+  dom.hi = Vec<2>(5 * width + 4 * dp, 4 * width);
+  return Simulation<2>(std::move(p), opt, dom);
+}
+
+}  // namespace kelp::sph::test
