@@ -21,7 +21,9 @@ using Eigen::Vector4d;
 using namespace layout;
 
 namespace {
-Vector3d v3(const double* p) { return Vector3d(p[0], p[1], p[2]); }
+Vector3d v3(const double* p) {
+  return Vector3d(p[0], p[1], p[2]);
+}
 void put3(double* p, const Vector3d& v) {
   p[0] = v.x();
   p[1] = v.y();
@@ -34,7 +36,8 @@ Matrix3d world_inertia(const Segment& s, const Matrix3d& R) {
 
 ChainDae::ChainDae(const ChainModel& model, double atol_position)
     : model_(model), atol_position_(atol_position) {
-  if (model_.size() < 1) throw std::invalid_argument("chain has no segments");
+  if (model_.size() < 1)
+    throw std::invalid_argument("chain has no segments");
   const RodSpec& rod = model_.rod;
   const double EI = rod.youngs_modulus * rod.section.second_moment();
   const double mass_per_length = rod.density * rod.section.area();
@@ -47,8 +50,10 @@ ChainDae::ChainDae(const ChainModel& model, double atol_position)
 void ChainDae::differential_ids(double* id) const {
   for (int j = 0; j < model_.size(); ++j) {
     double* b = id + kBlock * j;
-    for (int k = 0; k < kBlock; ++k) b[k] = 1.0;
-    for (int k = 0; k < 3; ++k) b[kLambda + k] = b[kMu + k] = 0.0;
+    for (int k = 0; k < kBlock; ++k)
+      b[k] = 1.0;
+    for (int k = 0; k < 3; ++k)
+      b[kLambda + k] = b[kMu + k] = 0.0;
     b[kNorm] = 0.0;
   }
 }
@@ -75,7 +80,8 @@ void ChainDae::absolute_tolerances(double* atol) const {
       b[kVelocity + k] = a / T;
       b[kOmega + k] = a / (L * T);
     }
-    for (int k = 0; k < 4; ++k) b[kQuaternion + k] = a / L;
+    for (int k = 0; k < 4; ++k)
+      b[kQuaternion + k] = a / L;
     b[kNorm] = alg / T;
   }
 }
@@ -84,7 +90,7 @@ void ChainDae::bandwidths(int* upper, int* lower) const {
   // Row dependencies reach at most one block either side (tests/multibody probes this):
   // upper: the angular momentum rows (offset 16) on omega of the next block (20 + 18);
   // lower: the same rows on q of the previous block (-20 + 9).
-  *upper = (kBlock + kOmega + 2) - kOmega;      // 22
+  *upper = (kBlock + kOmega + 2) - kOmega;         // 22
   *lower = (kOmega + 2) - (kQuaternion - kBlock);  // 29
 }
 
@@ -136,8 +142,8 @@ ChainState ChainDae::scatter(const double* y) const {
   for (int j = 0; j < model_.size(); ++j) {
     const double* b = y + kBlock * j;
     s.position.push_back(v3(b + kPosition));
-    s.orientation.push_back(
-        Eigen::Quaterniond(b[kQuaternion], b[kQuaternion + 1], b[kQuaternion + 2], b[kQuaternion + 3]));
+    s.orientation.push_back(Eigen::Quaterniond(b[kQuaternion], b[kQuaternion + 1],
+                                               b[kQuaternion + 2], b[kQuaternion + 3]));
     s.velocity.push_back(v3(b + kVelocity));
     s.angular_velocity.push_back(v3(b + kOmega));
   }
@@ -149,9 +155,11 @@ void ChainDae::kinematics(const double* y, std::vector<BodyKinematics>& bodies) 
     const double* b = y + kBlock * j;
     BodyKinematics& k = bodies[j];
     k.position = v3(b + kPosition);
-    Eigen::Quaterniond q(b[kQuaternion], b[kQuaternion + 1], b[kQuaternion + 2], b[kQuaternion + 3]);
+    Eigen::Quaterniond q(b[kQuaternion], b[kQuaternion + 1], b[kQuaternion + 2],
+                         b[kQuaternion + 3]);
     const double n = q.norm();
-    if (n > 0.0 && std::isfinite(n)) q.coeffs() /= n;
+    if (n > 0.0 && std::isfinite(n))
+      q.coeffs() /= n;
     k.rotation = q.toRotationMatrix();
     k.velocity = v3(b + kVelocity);
     k.angular_velocity = v3(b + kOmega);
@@ -178,14 +186,17 @@ void ChainDae::add_joint_torques(const std::vector<BodyKinematics>& bodies,
     // Deviation from rest, in the parent frame: exp([theta]) = Rp^T Rc R0^T.
     const Matrix3d dev = Rp.transpose() * Rc * joint.rest_relative.toRotationMatrix().transpose();
     const Vector3d theta = rotation_vector(Eigen::Quaterniond(dev));
-    Vector3d moment = inverse_left_jacobian(theta).transpose() * joint.stiffness.cwiseProduct(theta);
+    Vector3d moment =
+        inverse_left_jacobian(theta).transpose() * joint.stiffness.cwiseProduct(theta);
     const Vector3d omega_parent =
         joint.parent < 0 ? Vector3d::Zero() : bodies[joint.parent].angular_velocity;
-    const Vector3d relative_rate = Rp.transpose() * (bodies[joint.child].angular_velocity - omega_parent);
+    const Vector3d relative_rate =
+        Rp.transpose() * (bodies[joint.child].angular_velocity - omega_parent);
     moment += joint.damping.cwiseProduct(relative_rate);
     const Vector3d torque_on_child = -(Rp * moment);
     w[joint.child].torque += torque_on_child;
-    if (joint.parent >= 0) w[joint.parent].torque -= torque_on_child;
+    if (joint.parent >= 0)
+      w[joint.parent].torque -= torque_on_child;
   }
 }
 
@@ -204,13 +215,16 @@ bool ChainDae::added_mass(double t, const std::vector<BodyKinematics>& bodies,
 int ChainDae::residual(double t, const double* y, const double* yp, double* F) {
   const int n = model_.size();
   kinematics(y, bodies_);
-  for (Wrench& w : wrenches_) w = Wrench{};
+  for (Wrench& w : wrenches_)
+    w = Wrench{};
   add_joint_torques(bodies_, wrenches_);
-  for (const auto& load : loads_) load->add_to(t, model_, bodies_, wrenches_);
+  for (const auto& load : loads_)
+    load->add_to(t, model_, bodies_, wrenches_);
   const bool has_added_mass = added_mass(t, bodies_, added_mass_);
   for (int j = 0; j < n; ++j) {
     if (!wrenches_[j].force.allFinite() || !wrenches_[j].torque.allFinite()) {
-      if (!bodies_[j].rotation.allFinite() || !bodies_[j].position.allFinite()) return 1;
+      if (!bodies_[j].rotation.allFinite() || !bodies_[j].position.allFinite())
+        return 1;
       std::ostringstream s;
       s << "non-finite load on segment " << j << " at t = " << t << " s";
       failure_ = s.str();
@@ -252,12 +266,14 @@ int ChainDae::residual(double t, const double* y, const double* yp, double* F) {
     const Segment& seg = model_.segments[j];
     put3(Fb + kPosition, v3(ypb + kPosition) - c.velocity - mu + mu_next);
 
-    const Vector4d q(yb[kQuaternion], yb[kQuaternion + 1], yb[kQuaternion + 2], yb[kQuaternion + 3]);
+    const Vector4d q(yb[kQuaternion], yb[kQuaternion + 1], yb[kQuaternion + 2],
+                     yb[kQuaternion + 3]);
     const Vector4d qdot(ypb[kQuaternion], ypb[kQuaternion + 1], ypb[kQuaternion + 2],
                         ypb[kQuaternion + 3]);
     const Vector3d omega_stab = c.angular_velocity + sc.cross(mu) - sa.cross(mu_next);
     const Vector4d rq = qdot - 0.5 * omega_times_quaternion(omega_stab, q) + yb[kNorm] * q;
-    for (int k = 0; k < 4; ++k) Fb[kQuaternion + k] = rq[k];
+    for (int k = 0; k < 4; ++k)
+      Fb[kQuaternion + k] = rq[k];
 
     const Vector3d momentum_rate =
         has_added_mass
@@ -279,7 +295,8 @@ void ChainDae::consistent_initial_values(double t, double* y, double* yp) {
   kinematics(y, bodies);
   std::vector<Wrench> w(n);
   add_joint_torques(bodies, w);
-  for (const auto& load : loads_) load->add_to(t, model_, bodies, w);
+  for (const auto& load : loads_)
+    load->add_to(t, model_, bodies, w);
   std::vector<Matrix3d> added(n, Matrix3d::Zero());
   added_mass(t, bodies, added);
 
@@ -290,7 +307,8 @@ void ChainDae::consistent_initial_values(double t, double* y, double* yp) {
   auto add_block = [&trip](int r0, int c0, const Matrix3d& m) {
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b)
-        if (m(a, b) != 0.0) trip.emplace_back(r0 + a, c0 + b, m(a, b));
+        if (m(a, b) != 0.0)
+          trip.emplace_back(r0 + a, c0 + b, m(a, b));
   };
   const Matrix3d I3 = Matrix3d::Identity();
   for (int j = 0; j < n; ++j) {
@@ -332,32 +350,35 @@ void ChainDae::consistent_initial_values(double t, double* y, double* yp) {
   Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
   lu.compute(A);
   if (lu.info() != Eigen::Success) {
-    throw std::runtime_error("consistent initial conditions: the chain's acceleration system is "
-                             "singular (check masses and inertias)");
+    throw std::runtime_error(
+        "consistent initial conditions: the chain's acceleration system is "
+        "singular (check masses and inertias)");
   }
   const Eigen::VectorXd x = lu.solve(rhs);
   for (int j = 0; j < n; ++j) {
     double* b = y + kBlock * j;
     double* bp = yp + kBlock * j;
-    for (int k = 0; k < kBlock; ++k) bp[k] = 0.0;
+    for (int k = 0; k < kBlock; ++k)
+      bp[k] = 0.0;
     put3(b + kLambda, x.segment<3>(6 * n + 3 * j));
     put3(b + kMu, Vector3d::Zero());
     b[kNorm] = 0.0;
     put3(bp + kPosition, bodies[j].velocity);
     const Vector4d q(b[kQuaternion], b[kQuaternion + 1], b[kQuaternion + 2], b[kQuaternion + 3]);
     const Vector4d qdot = 0.5 * omega_times_quaternion(bodies[j].angular_velocity, q);
-    for (int k = 0; k < 4; ++k) bp[kQuaternion + k] = qdot[k];
+    for (int k = 0; k < 4; ++k)
+      bp[kQuaternion + k] = qdot[k];
     put3(bp + kVelocity, x.segment<3>(6 * j));
     put3(bp + kOmega, x.segment<3>(6 * j + 3));
   }
 }
 
-std::vector<Wrench> ChainDae::external_wrenches(double t, const double* y,
-                                                const double* yp) const {
+std::vector<Wrench> ChainDae::external_wrenches(double t, const double* y, const double* yp) const {
   const std::vector<BodyKinematics> bodies = kinematics_of(y);
   std::vector<Wrench> w(model_.size());
   for (const auto& load : loads_) {
-    if (!load->is_numerical()) load->add_to(t, model_, bodies, w);
+    if (!load->is_numerical())
+      load->add_to(t, model_, bodies, w);
   }
   std::vector<Matrix3d> added;
   if (yp != nullptr && added_mass(t, bodies, added)) {
@@ -396,7 +417,8 @@ double ChainDae::elastic_energy(const double* y) const {
 double ChainDae::load_potential_energy(const double* y) const {
   const std::vector<BodyKinematics> bodies = kinematics_of(y);
   double e = 0.0;
-  for (const auto& load : loads_) e += load->potential_energy(model_, bodies);
+  for (const auto& load : loads_)
+    e += load->potential_energy(model_, bodies);
   return e;
 }
 
@@ -406,10 +428,10 @@ double ChainDae::max_joint_gap(const double* y) const {
   for (int j = 0; j < model_.size(); ++j) {
     const Joint& joint = model_.joints[j];
     const Vector3d child = bodies[j].position + bodies[j].rotation * joint.child_anchor;
-    const Vector3d anchor =
-        joint.parent < 0 ? joint.parent_anchor
-                         : Vector3d(bodies[joint.parent].position +
-                                    bodies[joint.parent].rotation * joint.parent_anchor);
+    const Vector3d anchor = joint.parent < 0
+                                ? joint.parent_anchor
+                                : Vector3d(bodies[joint.parent].position +
+                                           bodies[joint.parent].rotation * joint.parent_anchor);
     gap = std::max(gap, (anchor - child).norm());
   }
   return gap;

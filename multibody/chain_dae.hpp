@@ -82,8 +82,8 @@ class ChainDae : public DaeSystem {
   double kinetic_energy(const double* y) const;
   double elastic_energy(const double* y) const;
   double load_potential_energy(const double* y) const;
-  double max_joint_gap(const double* y) const;             // [m]
-  double max_quaternion_norm_error(const double* y) const;  // | |q| - 1 |
+  double max_joint_gap(const double* y) const;                 // [m]
+  double max_quaternion_norm_error(const double* y) const;     // | |q| - 1 |
   Eigen::Vector3d base_reaction_force(const double* y) const;  // force the clamp exerts on the stem
 
   double force_scale() const { return force_scale_; }

@@ -16,10 +16,10 @@ namespace kelp::mb {
 // A rigid segment. Body frame: origin at the centre of mass, z along the segment axis
 // (base -> tip); the segment spans z in [-length/2, +length/2].
 struct Segment {
-  double mass = 0.0;                                         // [kg]
-  Eigen::Vector3d inertia = Eigen::Vector3d::Zero();         // principal moments (x, y, z) [kg m^2]
-  double length = 0.0;                                       // [m]
-  double volume = 0.0;                                       // [m^3]
+  double mass = 0.0;                                  // [kg]
+  Eigen::Vector3d inertia = Eigen::Vector3d::Zero();  // principal moments (x, y, z) [kg m^2]
+  double length = 0.0;                                // [m]
+  double volume = 0.0;                                // [m^3]
   Eigen::Vector3d start() const { return {0.0, 0.0, -0.5 * length}; }  // body frame
   Eigen::Vector3d end() const { return {0.0, 0.0, 0.5 * length}; }
 };
@@ -38,9 +38,9 @@ struct Joint {
 };
 
 struct ChainModel {
-  RodSpec rod;                         // the description it was built from
-  std::vector<Segment> segments;       // base to tip
-  std::vector<Joint> joints;           // joints[j].child == j
+  RodSpec rod;                    // the description it was built from
+  std::vector<Segment> segments;  // base to tip
+  std::vector<Joint> joints;      // joints[j].child == j
   Eigen::Quaterniond ground_orientation = Eigen::Quaterniond::Identity();  // clamp frame
   Eigen::Quaterniond rest_orientation = Eigen::Quaterniond::Identity();    // every segment at rest
   int size() const { return static_cast<int>(segments.size()); }

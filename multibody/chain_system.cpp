@@ -33,8 +33,10 @@ void ChainSystem::start(const ChainState& state, double t) {
   dae_.gather(state, y.data());
   const double gap = dae_.max_joint_gap(y.data());
   if (gap > 1e-9 * model().rod.length) {
-    throw std::invalid_argument("ChainSystem::start: the initial state's joints are not "
-                                "assembled (gap " + std::to_string(gap) + " m)");
+    throw std::invalid_argument(
+        "ChainSystem::start: the initial state's joints are not "
+        "assembled (gap " +
+        std::to_string(gap) + " m)");
   }
   dae_.consistent_initial_values(t, y.data(), yp.data());
   std::vector<double> r(n);
@@ -47,22 +49,28 @@ void ChainSystem::start(const ChainState& state, double t) {
 }
 
 void ChainSystem::restart() {
-  if (!started_) throw std::logic_error("ChainSystem::restart before start");
+  if (!started_)
+    throw std::logic_error("ChainSystem::restart before start");
   start(state(), time());
 }
 
 void ChainSystem::advance_to(double t) {
-  if (!started_) throw std::logic_error("ChainSystem::advance_to before start");
+  if (!started_)
+    throw std::logic_error("ChainSystem::advance_to before start");
   integrator_.advance_to(t);
 }
 
-ChainState ChainSystem::state() const { return dae_.scatter(integrator_.y()); }
+ChainState ChainSystem::state() const {
+  return dae_.scatter(integrator_.y());
+}
 
 std::vector<Eigen::Vector3d> ChainSystem::nodes() const {
   return centreline_nodes(model(), state());
 }
 
-Eigen::Vector3d ChainSystem::tip() const { return nodes().back(); }
+Eigen::Vector3d ChainSystem::tip() const {
+  return nodes().back();
+}
 
 std::vector<Wrench> ChainSystem::applied_wrenches() const {
   return dae_.external_wrenches(time(), integrator_.y(), integrator_.yp());
@@ -96,7 +104,8 @@ void set_first_mode_velocity(const ChainModel& model, double tip_speed,
   const double L = model.rod.length;
   const Eigen::Vector3d axis = model.rod.direction;
   Eigen::Vector3d d = direction - direction.dot(axis) * axis;
-  if (d.norm() < 1e-12) throw std::invalid_argument("first-mode direction is along the stem");
+  if (d.norm() < 1e-12)
+    throw std::invalid_argument("first-mode direction is along the stem");
   d.normalize();
   const double tip_shape = beam::first_mode_shape(L, L);
   double x = 0.0;
@@ -122,6 +131,8 @@ double relaxation_damping_rate(const ChainModel& model) {
   return 2.0 * first_mode_omega(model.rod);
 }
 
-double relaxation_damping_time(const RodSpec& rod) { return 0.1 / first_mode_omega(rod); }
+double relaxation_damping_time(const RodSpec& rod) {
+  return 0.1 / first_mode_omega(rod);
+}
 
 }  // namespace kelp::mb

@@ -50,7 +50,7 @@ class ChainSystem {
   // Physical loads only (no springs, no relaxation drag), including the added-mass reaction
   // -M_add v' of loads that add mass (so a Morison load reports the whole fluid force).
   std::vector<Wrench> applied_wrenches() const;
-  Eigen::Vector3d base_reaction_force() const;   // force the clamp exerts on the stem [N]
+  Eigen::Vector3d base_reaction_force() const;  // force the clamp exerts on the stem [N]
   // Largest |v| T1 + |a| T1^2 over the segments, divided by L: zero at rest (T1 = 1/omega_1).
   double motion_measure() const;
 
@@ -58,7 +58,9 @@ class ChainSystem {
   double elastic_energy() const { return dae_.elastic_energy(integrator_.y()); }
   double load_potential_energy() const { return dae_.load_potential_energy(integrator_.y()); }
   double max_joint_gap() const { return dae_.max_joint_gap(integrator_.y()); }
-  double max_quaternion_norm_error() const { return dae_.max_quaternion_norm_error(integrator_.y()); }
+  double max_quaternion_norm_error() const {
+    return dae_.max_quaternion_norm_error(integrator_.y());
+  }
   IntegratorStats stats() const { return integrator_.stats(); }
   double time_scale() const { return dae_.time_scale(); }  // 1/omega_1 of the continuous beam
 

@@ -100,13 +100,16 @@ struct IdaIntegrator::Impl {
 
 IdaIntegrator::IdaIntegrator(DaeSystem& system, const IntegratorOptions& options)
     : impl_(std::make_unique<Impl>()), system_(system), options_(options) {
-  if (!(options.rtol > 0.0)) throw std::invalid_argument("IDA rtol must be > 0");
+  if (!(options.rtol > 0.0))
+    throw std::invalid_argument("IDA rtol must be > 0");
   if (options.max_order < 1 || options.max_order > 5) {
     throw std::invalid_argument("IDA max_order must be in 1..5");
   }
-  if (options.max_steps < 1) throw std::invalid_argument("IDA max_steps must be >= 1");
+  if (options.max_steps < 1)
+    throw std::invalid_argument("IDA max_steps must be >= 1");
   SUNContext ctx = nullptr;
-  if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create failed");
+  if (SUNContext_Create(nullptr, &ctx) != 0)
+    throw std::runtime_error("SUNContext_Create failed");
   impl_->ctx.reset(ctx);
   const sunindextype n = system.size();
   impl_->y.reset(N_VNew_Serial(n, ctx));
@@ -126,9 +129,11 @@ IdaIntegrator::IdaIntegrator(DaeSystem& system, const IntegratorOptions& options
   lower = std::min<int>(lower, static_cast<int>(n) - 1);
   impl_->matrix.reset(SUNBandMatrix(n, upper, lower, ctx));
   impl_->solver.reset(SUNLinSol_Band(impl_->y.get(), impl_->matrix.get(), ctx));
-  if (!impl_->matrix || !impl_->solver) throw std::runtime_error("could not allocate band solver");
+  if (!impl_->matrix || !impl_->solver)
+    throw std::runtime_error("could not allocate band solver");
   impl_->mem.reset(IDACreate(ctx));
-  if (!impl_->mem) throw std::runtime_error("IDACreate failed");
+  if (!impl_->mem)
+    throw std::runtime_error("IDACreate failed");
 }
 
 IdaIntegrator::~IdaIntegrator() = default;
@@ -136,7 +141,8 @@ IdaIntegrator::~IdaIntegrator() = default;
 void IdaIntegrator::initialize(double t0, const std::vector<double>& y,
                                const std::vector<double>& yp) {
   const auto n = static_cast<std::size_t>(system_.size());
-  if (y.size() != n || yp.size() != n) throw std::invalid_argument("IDA initial vector size");
+  if (y.size() != n || yp.size() != n)
+    throw std::invalid_argument("IDA initial vector size");
   std::copy(y.begin(), y.end(), N_VGetArrayPointer(impl_->y.get()));
   std::copy(yp.begin(), yp.end(), N_VGetArrayPointer(impl_->yp.get()));
   void* mem = impl_->mem.get();
@@ -155,7 +161,8 @@ void IdaIntegrator::initialize(double t0, const std::vector<double>& y,
     // a coupling-sized advance; IDA rescales the Newton correction for the cj change).
     // Measured on bench_chain_advance (N = 10, 40): 5x fewer Jacobians, 2-3x faster.
     check(IDASetDeltaCjLSetup(mem, kJacobianCjTolerance), "IDASetDeltaCjLSetup");
-    if (options_.max_step > 0.0) check(IDASetMaxStep(mem, options_.max_step), "IDASetMaxStep");
+    if (options_.max_step > 0.0)
+      check(IDASetMaxStep(mem, options_.max_step), "IDASetMaxStep");
     initialized_ = true;
   } else {
     check(IDAReInit(mem, t0, impl_->y.get(), impl_->yp.get()), "IDAReInit");
@@ -165,8 +172,10 @@ void IdaIntegrator::initialize(double t0, const std::vector<double>& y,
 }
 
 void IdaIntegrator::advance_to(double t) {
-  if (!initialized_) throw std::logic_error("IdaIntegrator::advance_to before initialize");
-  if (t <= time_) return;
+  if (!initialized_)
+    throw std::logic_error("IdaIntegrator::advance_to before initialize");
+  if (t <= time_)
+    return;
   void* mem = impl_->mem.get();
   check(IDASetStopTime(mem, t), "IDASetStopTime");
   realtype reached = time_;
@@ -182,8 +191,8 @@ void IdaIntegrator::advance_to(double t) {
     if (++steps > options_.max_steps) {
       flag = IDA_TOO_MUCH_WORK;
       IDAGetCurrentTime(mem, &reached);
-      impl_->last_message = "more than " + std::to_string(options_.max_steps) +
-                            " internal steps in one advance";
+      impl_->last_message =
+          "more than " + std::to_string(options_.max_steps) + " internal steps in one advance";
       break;
     }
     realtype h = 0.0, tn = 0.0;
@@ -198,9 +207,11 @@ void IdaIntegrator::advance_to(double t) {
       capped = false;
     }
     flag = IDASolve(mem, t, &reached, impl_->y.get(), impl_->yp.get(), IDA_ONE_STEP);
-    if (flag < 0 || flag == IDA_TSTOP_RETURN || reached >= t) break;
+    if (flag < 0 || flag == IDA_TSTOP_RETURN || reached >= t)
+      break;
   }
-  if (capped) IDASetMaxStep(mem, options_.max_step);
+  if (capped)
+    IDASetMaxStep(mem, options_.max_step);
   if (flag < 0) {
     std::ostringstream msg;
     realtype h = 0.0;
@@ -209,11 +220,13 @@ void IdaIntegrator::advance_to(double t) {
         << " s: " << IDAGetReturnFlagName(flag) << " (step size " << h << " s). ";
     if (!impl_->last_message.empty()) {
       std::string said = impl_->last_message;
-      while (!said.empty() && (said.back() == '.' || said.back() == ' ')) said.pop_back();
+      while (!said.empty() && (said.back() == '.' || said.back() == ' '))
+        said.pop_back();
       msg << "IDA says: " << said << ". ";
     }
     const std::string reason = system_.failure_reason();
-    if (!reason.empty()) msg << "Cause: " << reason << ". ";
+    if (!reason.empty())
+      msg << "Cause: " << reason << ". ";
     if (flag == IDA_ERR_FAIL || flag == IDA_CONV_FAIL || flag == IDA_TOO_MUCH_WORK) {
       // Where: the differential component with the largest weighted local error estimate.
       VectorPtr ele(N_VClone(impl_->y.get())), ewt(N_VClone(impl_->y.get()));
@@ -235,7 +248,8 @@ void IdaIntegrator::advance_to(double t) {
             worst = i;
           }
         }
-        if (worst >= 0) msg << "Largest local error: " << system_.describe_component(worst) << ". ";
+        if (worst >= 0)
+          msg << "Largest local error: " << system_.describe_component(worst) << ". ";
       }
     }
     msg << "What to try: " << advice_for(flag);
@@ -245,12 +259,17 @@ void IdaIntegrator::advance_to(double t) {
   time_ = reached;
 }
 
-const double* IdaIntegrator::y() const { return N_VGetArrayPointer(impl_->y.get()); }
-const double* IdaIntegrator::yp() const { return N_VGetArrayPointer(impl_->yp.get()); }
+const double* IdaIntegrator::y() const {
+  return N_VGetArrayPointer(impl_->y.get());
+}
+const double* IdaIntegrator::yp() const {
+  return N_VGetArrayPointer(impl_->yp.get());
+}
 
 IntegratorStats IdaIntegrator::stats() const {
   IntegratorStats s;
-  if (!initialized_) return s;
+  if (!initialized_)
+    return s;
   void* mem = impl_->mem.get();
   IDAGetNumSteps(mem, &s.steps);
   IDAGetNumResEvals(mem, &s.residual_evals);

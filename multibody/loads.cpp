@@ -7,19 +7,22 @@ namespace kelp::mb {
 
 void GravityLoad::add_to(double, const ChainModel& model, const std::vector<BodyKinematics>&,
                          std::vector<Wrench>& out) const {
-  for (int i = 0; i < model.size(); ++i) out[i].force += model.segments[i].mass * g_;
+  for (int i = 0; i < model.size(); ++i)
+    out[i].force += model.segments[i].mass * g_;
 }
 
 double GravityLoad::potential_energy(const ChainModel& model,
                                      const std::vector<BodyKinematics>& bodies) const {
   double e = 0.0;
-  for (int i = 0; i < model.size(); ++i) e -= model.segments[i].mass * g_.dot(bodies[i].position);
+  for (int i = 0; i < model.size(); ++i)
+    e -= model.segments[i].mass * g_.dot(bodies[i].position);
   return e;
 }
 
 void BuoyancyLoad::add_to(double, const ChainModel& model, const std::vector<BodyKinematics>&,
                           std::vector<Wrench>& out) const {
-  for (int i = 0; i < model.size(); ++i) out[i].force -= rho_ * model.segments[i].volume * g_;
+  for (int i = 0; i < model.size(); ++i)
+    out[i].force -= rho_ * model.segments[i].volume * g_;
 }
 
 double BuoyancyLoad::potential_energy(const ChainModel& model,
@@ -33,7 +36,8 @@ double BuoyancyLoad::potential_energy(const ChainModel& model,
 
 void UniformLineLoad::add_to(double, const ChainModel& model, const std::vector<BodyKinematics>&,
                              std::vector<Wrench>& out) const {
-  for (int i = 0; i < model.size(); ++i) out[i].force += q_ * model.segments[i].length * dir_;
+  for (int i = 0; i < model.size(); ++i)
+    out[i].force += q_ * model.segments[i].length * dir_;
 }
 
 double UniformLineLoad::potential_energy(const ChainModel& model,
@@ -45,7 +49,8 @@ double UniformLineLoad::potential_energy(const ChainModel& model,
   return e;
 }
 
-void TipPointLoad::add_to(double, const ChainModel& model, const std::vector<BodyKinematics>& bodies,
+void TipPointLoad::add_to(double, const ChainModel& model,
+                          const std::vector<BodyKinematics>& bodies,
                           std::vector<Wrench>& out) const {
   const int last = model.size() - 1;
   const Eigen::Vector3d arm = bodies[last].rotation * model.segments[last].end();
@@ -56,7 +61,8 @@ void TipPointLoad::add_to(double, const ChainModel& model, const std::vector<Bod
 double TipPointLoad::potential_energy(const ChainModel& model,
                                       const std::vector<BodyKinematics>& bodies) const {
   const int last = model.size() - 1;
-  const Eigen::Vector3d tip = bodies[last].position + bodies[last].rotation * model.segments[last].end();
+  const Eigen::Vector3d tip =
+      bodies[last].position + bodies[last].rotation * model.segments[last].end();
   return -force_.dot(tip);
 }
 
@@ -89,7 +95,8 @@ void MassProportionalDamping::add_to(double, const ChainModel& model,
     const Segment& s = model.segments[i];
     const Eigen::Matrix3d& R = bodies[i].rotation;
     out[i].force -= alpha_ * s.mass * bodies[i].velocity;
-    out[i].torque -= alpha_ * (R * s.inertia.asDiagonal() * R.transpose()) * bodies[i].angular_velocity;
+    out[i].torque -=
+        alpha_ * (R * s.inertia.asDiagonal() * R.transpose()) * bodies[i].angular_velocity;
   }
 }
 

@@ -31,7 +31,8 @@ class Load {
   virtual ~Load() = default;
   virtual std::string name() const = 0;
   // Adds this load to out[i] for every segment i.
-  virtual void add_to(double time, const ChainModel& model, const std::vector<BodyKinematics>& bodies,
+  virtual void add_to(double time, const ChainModel& model,
+                      const std::vector<BodyKinematics>& bodies,
                       std::vector<Wrench>& out) const = 0;
   // Potential energy of a conservative load [J] (0 for non-conservative ones).
   virtual double potential_energy(const ChainModel& /*model*/,
@@ -81,7 +82,8 @@ class BuoyancyLoad : public Load {
 // Uniform dead line load q [N/m] along a fixed world direction: q l on each segment's centre.
 class UniformLineLoad : public Load {
  public:
-  UniformLineLoad(double q, const Eigen::Vector3d& direction) : q_(q), dir_(direction.normalized()) {}
+  UniformLineLoad(double q, const Eigen::Vector3d& direction)
+      : q_(q), dir_(direction.normalized()) {}
   std::string name() const override { return "line_load"; }
   void add_to(double, const ChainModel&, const std::vector<BodyKinematics>&,
               std::vector<Wrench>&) const override;

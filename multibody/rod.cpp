@@ -21,13 +21,20 @@ void require_positive(const char* field, double value) {
 }
 }  // namespace
 
-double CircularSection::area() const { return kPi * diameter * diameter / 4.0; }
-double CircularSection::second_moment() const { return kPi * std::pow(diameter, 4) / 64.0; }
-double CircularSection::polar_moment() const { return kPi * std::pow(diameter, 4) / 32.0; }
+double CircularSection::area() const {
+  return kPi * diameter * diameter / 4.0;
+}
+double CircularSection::second_moment() const {
+  return kPi * std::pow(diameter, 4) / 64.0;
+}
+double CircularSection::polar_moment() const {
+  return kPi * std::pow(diameter, 4) / 32.0;
+}
 
 double ChainModel::total_mass() const {
   double m = 0.0;
-  for (const Segment& s : segments) m += s.mass;
+  for (const Segment& s : segments)
+    m += s.mass;
   return m;
 }
 
@@ -47,7 +54,8 @@ void validate(const RodSpec& spec) {
   if (!(spec.direction.norm() > 0.0) || !spec.direction.allFinite()) {
     throw std::invalid_argument("stem direction must be a finite nonzero vector");
   }
-  if (!spec.base.allFinite()) throw std::invalid_argument("stem base must be finite");
+  if (!spec.base.allFinite())
+    throw std::invalid_argument("stem base must be finite");
 }
 
 ChainModel discretise(const RodSpec& spec) {

@@ -22,10 +22,10 @@ enum class JointPlacement {
 // Cross-section of the stem. Only the solid circle exists today; a flat blade (b x t) will
 // add a second shape with its own area and second moments.
 struct CircularSection {
-  double diameter = 0.0;  // [m]
-  double area() const;                   // [m^2]
-  double second_moment() const;          // I about a diameter [m^4]
-  double polar_moment() const;           // J (torsion constant) [m^4]
+  double diameter = 0.0;         // [m]
+  double area() const;           // [m^2]
+  double second_moment() const;  // I about a diameter [m^4]
+  double polar_moment() const;   // J (torsion constant) [m^4]
 };
 
 // A stem as the user describes it (all SI units).
@@ -38,8 +38,8 @@ struct RodSpec {
   double density = 0.0;         // rho_s [kg/m^3]
   int segments = 0;             // N >= 1
   JointPlacement joints = JointPlacement::Hencky;
-  Eigen::Vector3d base = Eigen::Vector3d::Zero();       // clamp point [m]
-  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ(); // unit vector base -> tip
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();        // clamp point [m]
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  // unit vector base -> tip
   double damping_time = 0.0;  // Kelvin–Voigt time constant beta [s]: c = beta * k
 };
 

@@ -21,7 +21,8 @@ inline Eigen::Vector3d rotation_vector(const Eigen::Quaterniond& q) {
   const Eigen::Vector3d v = q.vec();
   const double w = q.w();
   const double s = v.norm();
-  if (s < 1e-300) return Eigen::Vector3d::Zero();
+  if (s < 1e-300)
+    return Eigen::Vector3d::Zero();
   // Shortest rotation: q and -q are the same rotation.
   const double angle = 2.0 * std::atan2(s, std::abs(w));
   const double sign = w < 0.0 ? -1.0 : 1.0;

@@ -14,12 +14,17 @@ void compute_rates(const ParticleSet<D>& p, const CellGrid<D>& grid, const Fluid
   out.acc.assign(n, Vec<D>::Zero());
   out.drho.assign(n, 0.0);
   out.press.resize(n);
+  out.inv_rho.resize(n);
+  out.tensile.resize(n);
   out.visc_max.assign(n, 0.0);
   const std::ptrdiff_t ns = static_cast<std::ptrdiff_t>(n);
 
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < ns; ++i)
+  for (std::ptrdiff_t i = 0; i < ns; ++i) {
     out.press[i] = model.eos.pressure(p.rho[i]);
+    out.inv_rho[i] = 1.0 / p.rho[i];
+    out.tensile[i] = pair::tensile_coefficient(out.press[i], out.inv_rho[i]);
+  }
 
   const auto& opt = model.opt;
   const KernelFunction<D>& kernel = model.kernel;
@@ -46,48 +51,57 @@ void compute_rates(const ParticleSet<D>& p, const CellGrid<D>& grid, const Fluid
     const Vec<D>& vi = p.vel[i];
     const Real rho_i = p.rho[i];
     const Real p_i = out.press[i];
+    const Real inv_rho_i = out.inv_rho[i];
+    const Real tensile_i = out.tensile[i];
     Vec<D> acc = Vec<D>::Zero();
     Real drho = 0;
     Real visc = 0;
     long count = 0;
     grid.for_each_candidate(i, p.pos, [&](std::size_t j, const Vec<D>& x_ij, Real r2) {
-      if (r2 >= support2 || j == i)
+      if (r2 >= support2 || j == i) {
         return;
+      }
       const bool fluid_j = is_fluid(p.kind[j]);
-      if (!fluid_i && !fluid_j)
+      if (!fluid_i && !fluid_j) {
         return;  // DBC: boundary particles only see fluid
+      }
       ++count;
       const Real r = std::sqrt(r2);
       const Real f = kernel.grad_factor(r);
       const Vec<D> grad_w = f * x_ij;
       const Vec<D> v_ij = vi - p.vel[j];
       const Real m_j = p.mass[j];
-      const Real rho_j = p.rho[j];
-      const Real r2_eta2 = r2 + eta2;
       drho += pair::continuity<D>(m_j, v_ij, grad_w);
-      if (!fluid_i)
+      if (!fluid_i) {
         return;
+      }
+      const Real rho_j = p.rho[j];
+      const Real inv_rho_j = out.inv_rho[j];
+      const Real inv_r2_eta2 = 1.0 / (r2 + eta2);
       if (diffusion && fluid_j) {
         const Real rho_h =
             fourtakas ? pair::hydrostatic_density_difference(rho0, b, inv_gamma, -g.dot(x_ij))
                       : 0.0;
-        drho += pair::density_diffusion(delta_h_c0, rho_i, rho_j, rho_h, m_j, -f * r2, r2_eta2);
+        drho += pair::density_diffusion(delta_h_c0, rho_i, rho_j, rho_h, m_j * inv_rho_j, -f * r2,
+                                        inv_r2_eta2);
       }
-      Real factor = pair::pressure_factor(m_j, p_i, out.press[j], rho_i, rho_j);
+      Real factor = pair::pressure_factor(m_j, p_i, out.press[j], inv_rho_i, inv_rho_j);
       if (cubic) {
-        factor -=
-            m_j * pair::cubic_tensile_term(kernel.w(r) * inv_wdp, p_i, rho_i, out.press[j], rho_j);
+        factor -= m_j * pair::cubic_tensile_term(kernel.w(r) * inv_wdp, tensile_i, out.tensile[j]);
       }
       const Real vdotx = v_ij.dot(x_ij);
       if (laminar) {
-        acc += pair::laminar_viscosity_factor(m_j, opt.nu, f * r2, rho_i, rho_j, r2_eta2) * v_ij;
+        acc +=
+            pair::laminar_viscosity_factor(m_j, opt.nu, f * r2, rho_i, rho_j, inv_r2_eta2) * v_ij;
       } else {
-        factor += pair::artificial_viscosity_factor(m_j, alpha_c0_h, vdotx, r2_eta2, rho_i, rho_j);
+        factor +=
+            pair::artificial_viscosity_factor(m_j, alpha_c0_h, vdotx, inv_r2_eta2, rho_i, rho_j);
       }
       acc += factor * grad_w;
-      const Real vr = std::abs(vdotx) / r2_eta2;
-      if (vr > visc)
+      const Real vr = std::abs(vdotx) * inv_r2_eta2;
+      if (vr > visc) {
         visc = vr;
+      }
     });
     if (fluid_i) {
       out.acc[i] = acc + g;

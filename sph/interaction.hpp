@@ -15,6 +15,8 @@ struct Rates {
   std::vector<Vec<D>> acc;     // [m/s^2] total (gravity included) for fluid; 0 for boundary
   std::vector<Real> drho;      // [kg/m^3/s]
   std::vector<Real> press;     // [Pa] EOS pressure used in the pass
+  std::vector<Real> inv_rho;   // [m^3/kg] 1/rho (scratch)
+  std::vector<Real> tensile;   // cubic-spline tensile coefficient R (scratch)
   std::vector<Real> visc_max;  // [1/s] max_j |v_ij . x_ij| / (r^2 + eta^2) (fluid)
   long interactions = 0;       // number of pairs within 2h summed (i,j and j,i both counted)
 };

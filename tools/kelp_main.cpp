@@ -63,7 +63,8 @@ bool parse_args(int argc, char** argv, Args& a, std::string& error) {
     } else {
       error = "unexpected argument '" + arg + "'";
     }
-    if (!error.empty()) return false;
+    if (!error.empty())
+      return false;
   }
   return true;
 }
@@ -119,7 +120,8 @@ int main(int argc, char** argv) {
     options.progress = args.quiet ? nullptr : &std::cout;
     const kelp::app::RunSummary summary = kelp::app::run_case(spec, options);
     if (summary.status != kelp::app::RunStatus::Completed) {
-      if (args.quiet) std::cerr << "kelp: run failed: " << summary.diagnosis << "\n";
+      if (args.quiet)
+        std::cerr << "kelp: run failed: " << summary.diagnosis << "\n";
       return kExitRunFailed;
     }
   } catch (const kelp::casefile::CaseError& e) {

@@ -93,7 +93,8 @@ StemRun build_stem(const casefile::CaseSpec& spec, const casefile::StemCaseSpec&
   run.name = stem.rod.name;
   const bool is_static = spec.run.mode == casefile::RunSpec::Mode::Static;
   mb::RodSpec rod = stem.rod;
-  if (is_static) rod.damping_time = std::max(rod.damping_time, mb::relaxation_damping_time(rod));
+  if (is_static)
+    rod.damping_time = std::max(rod.damping_time, mb::relaxation_damping_time(rod));
   mb::ChainModel model = mb::discretise(rod);
   run.chain = std::make_unique<mb::ChainSystem>(model, chain_options(spec.solver));
   mb::ChainSystem& chain = *run.chain;
@@ -101,7 +102,7 @@ StemRun build_stem(const casefile::CaseSpec& spec, const casefile::StemCaseSpec&
     chain.add_load(std::make_shared<mb::GravityLoad>(spec.gravity->acceleration));
     if (spec.buoyancy) {
       chain.add_load(std::make_shared<mb::BuoyancyLoad>(spec.buoyancy->fluid_density,
-                                                         spec.gravity->acceleration));
+                                                        spec.gravity->acceleration));
     }
   }
   if (flow) {
@@ -123,10 +124,11 @@ StemRun build_stem(const casefile::CaseSpec& spec, const casefile::StemCaseSpec&
     chain.add_load(
         std::make_shared<mb::UniformLineLoad>(stem.line_load->q, stem.line_load->direction));
   }
-  if (stem.tip_load) chain.add_load(std::make_shared<mb::TipPointLoad>(stem.tip_load->force));
+  if (stem.tip_load)
+    chain.add_load(std::make_shared<mb::TipPointLoad>(stem.tip_load->force));
   if (is_static) {
-    chain.add_load(std::make_shared<mb::MassProportionalDamping>(
-        mb::relaxation_damping_rate(chain.model())));
+    chain.add_load(
+        std::make_shared<mb::MassProportionalDamping>(mb::relaxation_damping_rate(chain.model())));
   }
   mb::ChainState state = mb::rest_state(chain.model());
   run.rest_tip = mb::centreline_nodes(chain.model(), state).back();
@@ -213,7 +215,8 @@ RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
   io::RunOutput output(options.output_dir, spec.name, infos);
   auto write = [&](double t) {
     std::vector<io::StemFrame> frames;
-    for (const StemRun& s : stems) frames.push_back(frame_of(*s.chain));
+    for (const StemRun& s : stems)
+      frames.push_back(frame_of(*s.chain));
     output.write_frame(t, frames);
     ++summary.frames;
   };
@@ -231,19 +234,24 @@ RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
     while (t < spec.run.end_time * (1.0 - 1e-12)) {
       ++step;
       const double next = std::min(spec.run.end_time, step * spec.run.output_interval);
-      for (StemRun& s : stems) s.chain->advance_to(next);
+      for (StemRun& s : stems)
+        s.chain->advance_to(next);
       t = next;
       for (const StemRun& s : stems) {
         const std::string bad = non_finite_state(s, t);
-        if (!bad.empty()) throw mb::IntegrationError(bad, t, 0);
+        if (!bad.empty())
+          throw mb::IntegrationError(bad, t, 0);
       }
       write(t);
       const bool print = log && wall() - last_print >= 1.0;
-      if (print) last_print = wall();
+      if (print)
+        last_print = wall();
       if (is_static) {
         double worst = 0.0;
-        for (const StemRun& s : stems) worst = std::max(worst, s.chain->motion_measure());
-        if (print) print_relaxation(*log, t, worst, spec.run.static_tolerance, wall());
+        for (const StemRun& s : stems)
+          worst = std::max(worst, s.chain->motion_measure());
+        if (print)
+          print_relaxation(*log, t, worst, spec.run.static_tolerance, wall());
         if (worst < spec.run.static_tolerance) {
           summary.static_converged = true;
           break;
@@ -254,7 +262,8 @@ RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
     }
     if (is_static && !summary.static_converged) {
       double worst = 0.0;
-      for (const StemRun& s : stems) worst = std::max(worst, s.chain->motion_measure());
+      for (const StemRun& s : stems)
+        worst = std::max(worst, s.chain->motion_measure());
       std::ostringstream m;
       m << "static run did not reach equilibrium by end_time = " << spec.run.end_time
         << " s: motion measure " << worst << " > tolerance " << spec.run.static_tolerance
@@ -298,13 +307,14 @@ RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
     }
     for (const StemSummary& st : summary.stems) {
       *log << std::setprecision(6) << "  stem '" << st.name << "': tip (" << st.tip.x() << ", "
-           << st.tip.y() << ", " << st.tip.z() << ") m, displacement ("
-           << st.tip_displacement.x() << ", " << st.tip_displacement.y() << ", "
-           << st.tip_displacement.z() << ") m, base reaction (" << st.base_reaction.x() << ", "
-           << st.base_reaction.y() << ", " << st.base_reaction.z() << ") N, " << st.ida_steps
-           << " IDA steps, max joint gap " << st.max_joint_gap << " m\n";
+           << st.tip.y() << ", " << st.tip.z() << ") m, displacement (" << st.tip_displacement.x()
+           << ", " << st.tip_displacement.y() << ", " << st.tip_displacement.z()
+           << ") m, base reaction (" << st.base_reaction.x() << ", " << st.base_reaction.y() << ", "
+           << st.base_reaction.z() << ") N, " << st.ida_steps << " IDA steps, max joint gap "
+           << st.max_joint_gap << " m\n";
     }
-    *log << "kelp: results in " << options.output_dir << "/ (results.h5, results.xmf, <stem>_tip.csv)\n";
+    *log << "kelp: results in " << options.output_dir
+         << "/ (results.h5, results.xmf, <stem>_tip.csv)\n";
   }
   return summary;
 }

@@ -18,17 +18,17 @@ enum class RunStatus { Completed, Failed };
 
 struct StemSummary {
   std::string name;
-  Eigen::Vector3d tip = Eigen::Vector3d::Zero();             // final tip position [m]
+  Eigen::Vector3d tip = Eigen::Vector3d::Zero();               // final tip position [m]
   Eigen::Vector3d tip_displacement = Eigen::Vector3d::Zero();  // from the rest position [m]
-  Eigen::Vector3d base_reaction = Eigen::Vector3d::Zero();   // clamp force on the stem [N]
+  Eigen::Vector3d base_reaction = Eigen::Vector3d::Zero();     // clamp force on the stem [N]
   long ida_steps = 0;
   double max_joint_gap = 0.0;  // [m]
 };
 
 struct RunSummary {
   RunStatus status = RunStatus::Completed;
-  std::string diagnosis;      // empty when completed
-  double end_time = 0.0;      // simulated time reached [s]
+  std::string diagnosis;  // empty when completed
+  double end_time = 0.0;  // simulated time reached [s]
   double wall_seconds = 0.0;
   int frames = 0;
   bool static_converged = false;

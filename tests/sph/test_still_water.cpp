@@ -49,10 +49,11 @@ StillWaterResult run_still_water(FluidOptions<2> opt, Real t_end) {
   EXPECT_EQ(sim.particles().count(ParticleKind::Fluid), n_fluid);
   EXPECT_DOUBLE_EQ(sim.total_mass(), mass0);
   std::printf(
-      "%s/%s t=%.2f s steps=%ld: interior %zu, max|p-p_hyd|/(rho0 g H) = %.4f, mean = %+.4f, "
+      "%s/%s/%s/%s t=%.2f s steps=%ld: interior %zu, max|p-p_hyd|/(rho0 g H) = %.4f, mean = %+.4f, "
       "max|v| = %.4f m/s\n",
-      to_string(opt.scheme), to_string(opt.kernel), sim.time(), sim.steps(), r.interior, r.max_err,
-      r.mean_err, r.max_speed);
+      to_string(opt.scheme), to_string(opt.kernel), to_string(opt.diffusion),
+      to_string(opt.viscosity), sim.time(), sim.steps(), r.interior, r.max_err, r.mean_err,
+      r.max_speed);
   return r;
 }
 
