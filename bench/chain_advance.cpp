@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "multibody/chain_system.hpp"
+#include "multibody/reference_stem.hpp"
 #include "multibody/rod.hpp"
 
 namespace {
@@ -20,16 +21,7 @@ using kelp::mb::RodSpec;
 using kelp::mb::Wrench;
 
 RodSpec reference_rod(int segments, double damping_time) {
-  RodSpec rod;
-  rod.name = "reference";
-  rod.length = 0.25;
-  rod.section.diameter = 0.01;
-  rod.youngs_modulus = 0.82e6;
-  rod.shear_modulus = 0.82e6 / 3.0;
-  rod.density = 290.0;
-  rod.segments = segments;
-  rod.damping_time = damping_time;
-  return rod;
+  return kelp::mb::reference_stem::rod(segments, kelp::mb::JointPlacement::Hencky, damping_time);
 }
 
 struct Figures {

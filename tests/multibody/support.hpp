@@ -15,6 +15,7 @@
 #include "multibody/chain_model.hpp"
 #include "multibody/chain_system.hpp"
 #include "multibody/loads.hpp"
+#include "multibody/reference_stem.hpp"
 #include "multibody/rod.hpp"
 
 namespace kelp::mb::test {
@@ -25,17 +26,7 @@ constexpr double kPi = 3.14159265358979323846;
 // along +z from the origin. Loads in the tests act along +x.
 inline RodSpec reference_rod(int segments, JointPlacement joints = JointPlacement::Hencky,
                              double damping_time = 0.0) {
-  RodSpec rod;
-  rod.name = "reference";
-  rod.length = 0.25;
-  rod.section.diameter = 0.01;
-  rod.youngs_modulus = 0.82e6;
-  rod.shear_modulus = 0.82e6 / 3.0;
-  rod.density = 290.0;
-  rod.segments = segments;
-  rod.joints = joints;
-  rod.damping_time = damping_time;
-  return rod;
+  return reference_stem::rod(segments, joints, damping_time);
 }
 
 inline double bending_stiffness(const RodSpec& rod) {
