@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
         sim.last_dt().dt);
     // Where the time goes: the stages of one evaluation, timed separately on the same state.
     const auto& p = sim.particles();
-    CellGrid<3> grid(dom, 2.0 * sim.model().h);
+    CellGrid<3> grid(dom, 2.0 * sim.model().h, 2);
     Rates<3> rates;
     auto clock = [] { return std::chrono::steady_clock::now(); };
     auto secs = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
@@ -99,6 +99,28 @@ int main(int argc, char** argv) {
         "  stages (s): cell binning %.4f, interaction %.4f, dt choice %.4f, guards %.4f, "
         "reorder %.4f\n",
         secs(a0, a1), secs(a1, a2), secs(a2, a3), secs(a3, a4), secs(a4, a5));
+    // Candidates the stencil visits per pair within 2h (all particles, all kinds): the classic
+    // 3^3 stencil of 2h cells (sub 1) and the 5^3 stencil of h cells the solver uses (sub 2).
+    if (threads == 1) {
+      const Real h = sim.model().h;
+      for (int sub : {1, 2}) {
+        CellGrid<3> g(dom, 2.0 * h, sub);
+        g.build(p.pos);
+        long cand = 0, real = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+          g.for_each_candidate(i, p.pos, [&](std::size_t j, const Vec<3>&, Real r2) {
+            ++cand;
+            real += (j != i && r2 < 4.0 * h * h) ? 1 : 0;
+          });
+        }
+        std::printf(
+            "  stencil sub %d: %.1f candidates per particle, %.1f within 2h, %.2f "
+            "candidates per real pair\n",
+            sub, static_cast<double>(cand) / static_cast<double>(n),
+            static_cast<double>(real) / static_cast<double>(n),
+            static_cast<double>(cand) / static_cast<double>(real));
+      }
+    }
   }
   return 0;
 }

@@ -10,3 +10,7 @@ add_library(kelp_sph
 )
 target_include_directories(kelp_sph PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kelp_sph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE kelp_warnings)
+# The interaction loops call sqrt on r^2 >= 0 and select between branch values; without errno
+# handling and with non-trapping math (no effect on results) they vectorise
+# (portable: no instruction-set flags).
+set_source_files_properties(interaction.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

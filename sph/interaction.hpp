@@ -2,6 +2,7 @@
 // (acceleration, density rate) and the per-particle quantities the time-step criteria need.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "sph/model.hpp"
@@ -9,6 +10,13 @@
 #include "sph/particles.hpp"
 
 namespace kelp::sph {
+
+// Per-particle record the interaction pass gathers neighbours from (scratch, one per slot).
+template <int D>
+struct NeighbourRecord {
+  Real v[D];
+  Real rho, press, inv_rho, tensile, mass, fluid;  // fluid: 1 or 0
+};
 
 template <int D>
 struct Rates {
@@ -18,7 +26,10 @@ struct Rates {
   std::vector<Real> inv_rho;   // [m^3/kg] 1/rho (scratch)
   std::vector<Real> tensile;   // cubic-spline tensile coefficient R (scratch)
   std::vector<Real> visc_max;  // [1/s] max_j |v_ij . x_ij| / (r^2 + eta^2) (fluid)
-  long interactions = 0;       // number of pairs within 2h summed (i,j and j,i both counted)
+  std::vector<NeighbourRecord<D>> record;       // scratch of the pass
+  std::vector<unsigned> fluid_before;           // scratch: fluid slots among order()[0 .. s)
+  std::array<std::vector<Real>, D> sorted_pos;  // scratch: positions in cell order
+  long interactions = 0;  // number of pairs within 2h summed (i,j and j,i both counted)
 };
 
 // One evaluation of the right-hand side. `grid` must be built on p.pos. Each particle's sums

@@ -42,6 +42,8 @@ class KernelFunction {
   Kernel type() const { return type_; }
   Real h() const { return h_; }
   Real support() const { return 2.0 * h_; }
+  Real alpha() const { return alpha_; }  // normalisation a_D (includes 1/h^D)
+  Real inv_h() const { return inv_h_; }
 
   Real w(Real r) const {
     const Real q = r * inv_h_;

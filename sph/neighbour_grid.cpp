@@ -8,23 +8,29 @@
 namespace kelp::sph {
 
 template <int D>
-CellGrid<D>::CellGrid(const Domain<D>& domain, Real min_cell) : domain_(domain) {
+CellGrid<D>::CellGrid(const Domain<D>& domain, Real min_cell, int sub)
+    : domain_(domain), sub_(sub) {
   if (!(min_cell > 0))
     throw std::invalid_argument("CellGrid: cell size must be > 0");
+  if (sub < 1 || sub > 4)
+    throw std::invalid_argument("CellGrid: sub must be 1 to 4");
   long total = 1;
   for (int k = 0; k < D; ++k) {
     length_[k] = domain.hi[k] - domain.lo[k];
     if (!(length_[k] > 0))
       throw std::invalid_argument("CellGrid: domain hi must exceed lo");
-    const Real n = std::floor(length_[k] / min_cell);
-    ncell_[k] = std::max(1, static_cast<int>(std::min(n, 1.0e6)));
-    if (domain.periodic[k] && ncell_[k] < 3) {
+    const Real n_coarse = std::floor(length_[k] / min_cell);
+    if (domain.periodic[k] && n_coarse < 3) {
       std::ostringstream msg;
       msg << "CellGrid: periodic axis " << k << " is " << length_[k]
           << " m long, which holds fewer than 3 cells of " << min_cell
           << " m (2h); make the periodic length >= 6h";
       throw std::invalid_argument(msg.str());
     }
+    // floor(L / (min_cell / sub)) >= sub floor(L / min_cell) >= 3 sub > 2 sub on a periodic
+    // axis, so the stencil never meets the same cell twice.
+    const Real n = std::floor(length_[k] * sub / min_cell);
+    ncell_[k] = std::max(1, static_cast<int>(std::min(n, 1.0e6)));
     csize_[k] = length_[k] / ncell_[k];
     any_periodic_ = any_periodic_ || domain.periodic[k];
     total *= ncell_[k];

@@ -1,4 +1,5 @@
-// Cell-linked neighbour search: cells of size >= 2h over a box domain, periodic per axis.
+// Cell-linked neighbour search: cells of size >= 2h/sub over a box domain, periodic per axis;
+// the stencil reaches sub cells each way ((2 sub + 1)^D cells).
 #pragma once
 
 #include <array>
@@ -22,8 +23,11 @@ struct Domain {
 template <int D>
 class CellGrid {
  public:
-  // Cells are at least `min_cell` wide (2h for SPH). A periodic axis needs >= 3 cells.
-  CellGrid(const Domain<D>& domain, Real min_cell);
+  // The search radius is `min_cell` (2h for SPH); a periodic axis must hold >= 3 of it. Cells
+  // are at least min_cell / sub wide and the stencil reaches `sub` cells each way: sub = 1 is
+  // the classic 3^D stencil of 2h cells, sub = 2 cells of h and a 5^D stencil (fewer
+  // candidates per real neighbour: 125 h^3 against 216 h^3 of searched volume in 3D).
+  CellGrid(const Domain<D>& domain, Real min_cell, int sub = 1);
 
   // Bins the positions (stable counting sort by linear cell index).
   void build(const std::vector<Vec<D>>& pos);
@@ -63,23 +67,24 @@ class CellGrid {
     }
   }
 
-  // Calls f(j, x_i - x_j, |x_i - x_j|^2) for every particle j (j != i included or not: all
-  // candidates, i itself too) in the 3^D cells around i's cell. The caller filters by radius.
+  // Calls f(begin, end) for each run of consecutive stencil cells around slot i's cell: the
+  // candidates are order()[begin .. end). Runs are along axis 0 (cells contiguous in memory),
+  // in a fixed order (axis 0 fastest), so every particle sees its candidates in a fixed order.
   template <class F>
-  void for_each_candidate(std::size_t i, const std::vector<Vec<D>>& pos, F&& f) const {
+  void for_each_candidate_run(std::size_t i, F&& f) const {
     const std::array<int, D>& ci = cell_of_slot_[i];
-    const Vec<D>& xi = pos[i];
+    const int w = 2 * sub_ + 1;
     int n_off = 1;
-    for (int k = 0; k < D; ++k)
-      n_off *= 3;
+    for (int k = 1; k < D; ++k)
+      n_off *= w;
     for (int o = 0; o < n_off; ++o) {
       int rem = o;
-      long lin = 0;
-      long stride = 1;
+      long base = 0;
+      long stride = ncell_[0];
       bool skip = false;
-      for (int k = 0; k < D; ++k) {
-        int c = ci[k] + (rem % 3) - 1;
-        rem /= 3;
+      for (int k = 1; k < D; ++k) {
+        int c = ci[k] + (rem % w) - sub_;
+        rem /= w;
         if (c < 0 || c >= ncell_[k]) {
           if (!domain_.periodic[k]) {
             skip = true;
@@ -87,25 +92,55 @@ class CellGrid {
           }
           c = (c + ncell_[k]) % ncell_[k];
         }
-        lin += c * stride;
+        base += c * stride;
         stride *= ncell_[k];
       }
       if (skip)
         continue;
-      const std::size_t end = start_[lin + 1];
-      for (std::size_t s = start_[lin]; s < end; ++s) {
+      int run_lo = -1, run_hi = -2;
+      for (int dx = -sub_; dx <= sub_; ++dx) {
+        int c = ci[0] + dx;
+        if (c < 0 || c >= ncell_[0]) {
+          if (!domain_.periodic[0])
+            continue;
+          c = (c + ncell_[0]) % ncell_[0];
+        }
+        if (c == run_hi + 1) {
+          run_hi = c;
+          continue;
+        }
+        if (run_lo >= 0)
+          f(start_[base + run_lo], start_[base + run_hi + 1]);
+        run_lo = run_hi = c;
+      }
+      if (run_lo >= 0)
+        f(start_[base + run_lo], start_[base + run_hi + 1]);
+    }
+  }
+
+  // Calls f(j, x_i - x_j, |x_i - x_j|^2) for every particle j (j != i included or not: all
+  // candidates, i itself too) in the stencil cells around i's cell. The caller filters by
+  // radius.
+  template <class F>
+  void for_each_candidate(std::size_t i, const std::vector<Vec<D>>& pos, F&& f) const {
+    const Vec<D>& xi = pos[i];
+    for_each_candidate_run(i, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t s = begin; s < end; ++s) {
         const std::size_t j = sorted_[s];
         const Vec<D> d = any_periodic_ ? displacement(xi, pos[j]) : Vec<D>(xi - pos[j]);
         f(j, d, d.squaredNorm());
       }
-    }
+    });
   }
+
+  bool any_periodic() const { return any_periodic_; }
 
  private:
   std::array<int, D> cell_index(const Vec<D>& x) const;
 
   Domain<D> domain_;
   bool any_periodic_ = false;
+  int sub_ = 1;
   std::array<int, D> ncell_{};
   Vec<D> csize_;
   Vec<D> length_;

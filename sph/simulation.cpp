@@ -10,7 +10,9 @@ namespace kelp::sph {
 template <int D>
 Simulation<D>::Simulation(ParticleSet<D> particles, const FluidOptions<D>& options,
                           const Domain<D>& domain)
-    : model_(make_fluid_model(options)), p_(std::move(particles)), grid_(domain, 2.0 * model_.h) {
+    : model_(make_fluid_model(options)),
+      p_(std::move(particles)),
+      grid_(domain, 2.0 * model_.h, 2) {
   vel_prev_ = p_.vel;
   rho_prev_ = p_.rho;
   reorder();

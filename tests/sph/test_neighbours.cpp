@@ -26,9 +26,9 @@ std::vector<Vec<D>> random_points(const Domain<D>& dom, std::size_t n, unsigned 
 }
 
 template <int D>
-void compare(const Domain<D>& dom, Real h, std::size_t n, unsigned seed) {
+void compare(const Domain<D>& dom, Real h, std::size_t n, unsigned seed, int sub = 1) {
   const auto x = random_points<D>(dom, n, seed);
-  CellGrid<D> grid(dom, 2 * h);
+  CellGrid<D> grid(dom, 2 * h, sub);
   grid.build(x);
   const Real r2max = 4 * h * h;
   long pairs = 0, across = 0;
@@ -106,6 +106,26 @@ TEST(SphNeighbours, BruteForce3DPeriodicMinimumCells) {
   dom.hi = Vec<3>(0.19, 0.2, 0.2);  // 3 cells on the periodic axes
   dom.periodic = {true, true, false};
   compare<3>(dom, 0.03, 1500, 5);
+}
+
+// Cells of h (sub = 2, the solver's default) and of 2h/3 with the wider stencil, including
+// the minimum periodic length (3 x 2h: 6 cells of h against a 5-cell stencil).
+TEST(SphNeighbours, BruteForceSubdividedCells) {
+  Domain<2> d2;
+  d2.lo = Vec<2>(0, 0);
+  d2.hi = Vec<2>(0.37, 0.29);
+  d2.periodic = {true, true};
+  compare<2>(d2, 0.02, 1500, 6, 2);
+  compare<2>(d2, 0.02, 1500, 7, 3);
+  Domain<3> d3;
+  d3.lo = Vec<3>(0, 0, 0);
+  d3.hi = Vec<3>(0.19, 0.2, 0.2);
+  d3.periodic = {true, true, false};
+  compare<3>(d3, 0.03, 1500, 8, 2);
+  Domain<3> d3n;
+  d3n.lo = Vec<3>(0, 0, 0);
+  d3n.hi = Vec<3>(0.5, 0.3, 0.4);
+  compare<3>(d3n, 0.03, 2500, 9, 2);
 }
 
 TEST(SphNeighbours, PeriodicAxisTooShortIsRejected) {
