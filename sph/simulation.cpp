@@ -27,6 +27,20 @@ void Simulation<D>::set_motion(int group, ImposedMotion<D> motion) {
 }
 
 template <int D>
+void Simulation<D>::add_driver(std::shared_ptr<BoundaryDriver<D>> driver) {
+  if (!driver)
+    throw std::invalid_argument("Simulation::add_driver: null driver");
+  drivers_.push_back(std::move(driver));
+}
+
+template <int D>
+void Simulation<D>::add_modifier(std::shared_ptr<StepModifier<D>> modifier) {
+  if (!modifier)
+    throw std::invalid_argument("Simulation::add_modifier: null modifier");
+  modifiers_.push_back(std::move(modifier));
+}
+
+template <int D>
 std::vector<Real> Simulation<D>::pressures() const {
   std::vector<Real> out(p_.size());
   for (std::size_t i = 0; i < p_.size(); ++i)
@@ -61,17 +75,19 @@ void Simulation<D>::evaluate(Real t) {
 
 template <int D>
 void Simulation<D>::impose_motion(Real t) {
-  if (motions_.empty())
-    return;
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (p_.kind[i] != ParticleKind::MovingBoundary)
-      continue;
-    auto it = motions_.find(p_.group[i]);
-    if (it == motions_.end())
-      continue;
-    p_.pos[i] = p_.pos0[i] + it->second.displacement(t);
-    p_.vel[i] = it->second.velocity(t);
+  if (!motions_.empty()) {
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      if (p_.kind[i] != ParticleKind::MovingBoundary)
+        continue;
+      auto it = motions_.find(p_.group[i]);
+      if (it == motions_.end())
+        continue;
+      p_.pos[i] = p_.pos0[i] + it->second.displacement(t);
+      p_.vel[i] = it->second.velocity(t);
+    }
   }
+  for (auto& driver : drivers_)
+    driver->move_to(t, rates_, p_);
 }
 
 template <int D>
@@ -171,6 +187,8 @@ void Simulation<D>::step(Real dt_cap) {
   } else {
     verlet_step(dt);
   }
+  for (auto& modifier : modifiers_)
+    modifier->after_step(time_ + dt, dt, p_);
   check_state(p_, grid_.domain(), ctx);
   time_ += dt;
   ++steps_;

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <vector>
 
 #include "sph/guards.hpp"
@@ -16,11 +17,35 @@
 namespace kelp::sph {
 
 // Imposed kinematics of a moving-boundary group: x(t) = x_ref + displacement(t),
-// v(t) = velocity(t) (translation; rotation is not implemented yet).
+// v(t) = velocity(t) (translation only; rotating bodies use a BoundaryDriver).
 template <int D>
 struct ImposedMotion {
   std::function<Vec<D>(Real t)> displacement;
   std::function<Vec<D>(Real t)> velocity;
+};
+
+// Moves boundary particles at each stage of a step: the symplectic scheme calls move_to at
+// t^n + dt/2 (after the predictor, before the mid-step evaluation) and at t^n + dt (after the
+// corrector); Verlet calls it once, at t^n + dt. `latest` are the rates of the evaluation just
+// before the call (at t^n for the first call of a step, at t^n + dt/2 for the second), so the
+// fluid's force on a MovingBoundary particle i is p.mass[i] * latest.acc[i] (pressure and
+// viscous terms, no gravity). Drivers find their particles by kind and group (slots are
+// reordered between steps; p.id is stable) and set pos and vel; they must not touch fluid.
+// Implementations: ImposedMotion (pistons), the coupled stem.
+template <int D>
+class BoundaryDriver {
+ public:
+  virtual ~BoundaryDriver() = default;
+  virtual void move_to(Real t, const Rates<D>& latest, ParticleSet<D>& p) = 0;
+};
+
+// Applied once after every complete step, before the guards (damping zones, sponge layers):
+// may change fluid velocities and densities, never positions of boundaries.
+template <int D>
+class StepModifier {
+ public:
+  virtual ~StepModifier() = default;
+  virtual void after_step(Real t_new, Real dt, ParticleSet<D>& p) = 0;
 };
 
 template <int D>
@@ -28,7 +53,11 @@ class Simulation {
  public:
   Simulation(ParticleSet<D> particles, const FluidOptions<D>& options, const Domain<D>& domain);
 
+  // Imposed translation of moving-boundary group `group` (a built-in BoundaryDriver).
   void set_motion(int group, ImposedMotion<D> motion);
+  // Drivers and modifiers run in the order they were added, after the imposed motions.
+  void add_driver(std::shared_ptr<BoundaryDriver<D>> driver);
+  void add_modifier(std::shared_ptr<StepModifier<D>> modifier);
 
   // One time step (dt chosen by the CFL condition, capped at dt_cap). Throws SphError.
   void step(Real dt_cap = 0);
@@ -41,6 +70,8 @@ class Simulation {
   long interactions() const { return interactions_; }  // summed pair evaluations so far
   const FluidModel<D>& model() const { return model_; }
   const ParticleSet<D>& particles() const { return p_; }
+  // Rates of the latest evaluation (slots as in particles() at that evaluation).
+  const Rates<D>& rates() const { return rates_; }
   ParticleSet<D>& mutable_particles() { return p_; }  // tests / coupling: edit between steps
   const Domain<D>& domain() const { return grid_.domain(); }
   // EOS pressure of every slot.
@@ -62,6 +93,8 @@ class Simulation {
   Rates<D> rates_;
   DtChoice dt_;
   std::map<int, ImposedMotion<D>> motions_;
+  std::vector<std::shared_ptr<BoundaryDriver<D>>> drivers_;
+  std::vector<std::shared_ptr<StepModifier<D>>> modifiers_;
   // Verlet: velocity and density at the previous step (slots follow p_).
   std::vector<Vec<D>> vel_prev_;
   std::vector<Real> rho_prev_;
