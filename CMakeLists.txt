@@ -31,6 +31,7 @@ add_subdirectory(hydro)
 add_subdirectory(casefile)
 add_subdirectory(io)
 add_subdirectory(sph)
+add_subdirectory(coupling)
 add_subdirectory(tools)
 add_subdirectory(bench)
 

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "multibody/rod.hpp"
+#include "sph/scene.hpp"
 
 namespace kelp::casefile {
 
@@ -31,8 +32,25 @@ struct InitialVelocitySpec {
   Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  // unit, normal to the stem
 };
 
+// How a stem in a 3D <fluid> scene is coupled to the fluid (<coupling>, docs/COUPLING.md).
+// Defaults are those of coupling::StemParticleOptions and coupling::StemTankSpec.
+struct StemCouplingSpec {
+  enum class Lattice { Cartesian, Cylindrical };
+  enum class Fill { Filled, Shell };
+  enum class Stages { CorrectorOnly, EachStage };
+  std::optional<double> envelope;  // [m] diameter the fluid sees; absent: the stem's D
+  Lattice lattice = Lattice::Cartesian;
+  Fill fill = Fill::Filled;
+  int shell_rings = 3;         // rings kept by Fill::Shell
+  double added_mass = 1.0;     // [-] artificial added mass / (rho0 A_section l); 0: off
+  double filter_time = 0.005;  // [s] smoothing time of the added mass's acceleration
+  Stages stages = Stages::CorrectorOnly;
+  int line = 0;  // line of <coupling>; 0 when absent (all defaults)
+};
+
 struct StemCaseSpec {
   mb::RodSpec rod;
+  StemCouplingSpec coupling;  // used when the case has a <fluid dimension="3"> scene
   std::optional<LineLoadSpec> line_load;
   std::optional<TipLoadSpec> tip_load;
   std::optional<InitialVelocitySpec> initial_velocity;
@@ -116,6 +134,8 @@ struct CaseSpec {
   SolverSpec solver;
   RunSpec run;
   std::vector<StemCaseSpec> stems;
+  std::optional<sph::FluidSceneSpec> fluid;  // <fluid>: an SPH fluid scene
+  int run_line = 0;                          // line of <run>
 };
 
 }  // namespace kelp::casefile

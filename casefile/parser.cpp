@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -211,7 +212,8 @@ int element_line(const XMLElement* e) {
 std::string element_tag(const XMLElement* e) {
   std::string tag = "<" + std::string(e->Name());
   const char* name = e->Attribute("name");
-  if (name != nullptr && (std::string(e->Name()) == "stem" || std::string(e->Name()) == "kelp")) {
+  const ElementDef* def = find_element_anywhere(e->Name());
+  if (name != nullptr && def != nullptr && def->find_attr("name") != nullptr) {
     tag += " name=\"" + std::string(name) + "\"";
   }
   return tag + ">";
@@ -350,7 +352,7 @@ class Validator {
         unknown_element(def, ce, label);
       const int cline = element_line(ce);
       const auto seen = first_line.find(cname);
-      if (seen != first_line.end() && cdef->occurs != Occurs::OneOrMore) {
+      if (seen != first_line.end() && !repeatable(cdef->occurs)) {
         fail(cline, element_label(ce, prov_),
              "duplicate element " + angle(cname) + "; it may appear at most once in " +
                  angle(def.name) + " (first at line " + std::to_string(seen->second) + ")");
@@ -362,7 +364,8 @@ class Validator {
 
     // Missing required children.
     for (const ElementDef* cdef : children_of(def)) {
-      if (cdef->occurs == Occurs::OptionalOnce || first_line.count(cdef->name))
+      if (cdef->occurs == Occurs::OptionalOnce || cdef->occurs == Occurs::ZeroOrMore ||
+          first_line.count(cdef->name))
         continue;
       fail(
           node->line, label,
@@ -395,11 +398,8 @@ class Validator {
     }
     msg += " (allowed in " + angle(def.name) + ": " +
            (allowed.empty() ? std::string("no child elements") : join(allowed)) + ")";
-    if (def.parent.empty()) {
-      msg +=
-          "; note: kelp today runs multibody-only scenes (stems, loads, gravity, buoyancy, "
-          "prescribed-flow <hydrodynamics>), "
-          "fluid elements such as <sph> are not part of the format yet";
+    if (def.parent.empty() && (cname == "sph" || cname == "SPH" || cname == "particles")) {
+      msg += "; note: an SPH fluid scene is described by <fluid> (docs/FORMAT.md)";
     }
     fail(element_line(ce), parent_label, msg);
   }
@@ -407,6 +407,16 @@ class Validator {
   void check_child_rules(const Node& n, const std::string& label,
                          const std::map<std::string, int>& first_line) const {
     for (const RuleDef& r : n.def->rules) {
+      if (r.kind == RuleDef::Kind::AtLeastOneChildOf) {
+        std::istringstream names(r.a);
+        std::string name;
+        bool any = false;
+        while (names >> name)
+          any = any || first_line.count(name) != 0;
+        if (!any)
+          fail(n.line, label, "missing required element; allowed: " + rule_text(*n.def, r));
+        continue;
+      }
       if (r.kind != RuleDef::Kind::ExactlyOneChildOf)
         continue;
       std::istringstream names(r.a);
@@ -497,7 +507,15 @@ class Validator {
           break;
         }
         case RuleDef::Kind::ExactlyOneChildOf:
+        case RuleDef::Kind::AtLeastOneChildOf:
           break;  // checked once the children are parsed (check_child_rules)
+        case RuleDef::Kind::AtMostOneOf:
+          if (n.given(r.a) && n.given(r.b)) {
+            fail(n.line, label,
+                 "attributes '" + r.a + "' = '" + n.raw.at(r.a) + "' and '" + r.b + "' = '" +
+                     n.raw.at(r.b) + "' are both given; allowed: " + rule_text(*n.def, r));
+          }
+          break;
         case RuleDef::Kind::PerpendicularToParent: {
           if (n.parent == nullptr || !n.values.count(r.a) || !n.parent->values.count(r.b))
             break;
@@ -620,7 +638,7 @@ void apply_override(XMLDocument& doc, const std::string& file, const std::string
       override_fail(file, set, msg);
     }
     XMLElement* target = nullptr;
-    if (cdef->occurs == Occurs::OneOrMore) {
+    if (repeatable(cdef->occurs)) {
       const std::vector<std::string> names = stem_like_names(elem, cdef->name);
       const std::string listed = names.empty() ? "none" : join(names);
       if (seg.has_selector) {
@@ -735,6 +753,20 @@ StemCaseSpec build_stem(const Node& n) {
       v.tip_speed = real_at(*c, "tip_speed");
       v.direction = vec_at(*c, "direction");
       s.initial_velocity = v;
+    } else if (tag == "coupling") {
+      StemCouplingSpec& k = s.coupling;
+      if (c->given("envelope"))
+        k.envelope = real_at(*c, "envelope");
+      k.lattice = str_at(*c, "lattice") == "cylindrical" ? StemCouplingSpec::Lattice::Cylindrical
+                                                         : StemCouplingSpec::Lattice::Cartesian;
+      k.fill = str_at(*c, "fill") == "shell" ? StemCouplingSpec::Fill::Shell
+                                             : StemCouplingSpec::Fill::Filled;
+      k.shell_rings = static_cast<int>(int_at(*c, "shell_rings"));
+      k.added_mass = real_at(*c, "added_mass");
+      k.filter_time = real_at(*c, "filter_time");
+      k.stages = str_at(*c, "stages") == "each_stage" ? StemCouplingSpec::Stages::EachStage
+                                                      : StemCouplingSpec::Stages::CorrectorOnly;
+      k.line = c->line;
     }
   }
   return s;
@@ -787,7 +819,238 @@ HydrodynamicsSpec build_hydrodynamics(const Node& n, const std::string& file) {
   return h;
 }
 
+// --- fluid scene ---------------------------------------------------------------------------
+
+[[noreturn]] void spec_fail(const std::string& file, int line, const std::string& label,
+                            const std::string& msg) {
+  throw CaseError(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + label +
+                  ": " + msg);
+}
+
+std::string node_label(const Node& n) {
+  std::string label = "<" + n.def->name;
+  if (n.given("name"))
+    label += " name=\"" + std::get<std::string>(n.values.at("name")) + "\"";
+  label += ">";
+  if (n.parent != nullptr && n.parent->parent != nullptr)
+    label += " in <" + n.parent->def->name + ">";
+  return label;
+}
+
+// A 2D scene lies in the x-z plane: every given vector of the fluid subtree (and the gravity)
+// must have y = 0 (directions that must leave the plane are checked by the scene builder).
+void check_plane(const Node& n, const std::string& file) {
+  for (const AttrDef& a : n.def->attrs) {
+    if (a.type != AttrType::Vector3 || !n.given(a.name))
+      continue;
+    if (n.def->name == "boundary_cylinder" && a.name == "axis")
+      continue;
+    const Eigen::Vector3d& v = std::get<Eigen::Vector3d>(n.values.at(a.name));
+    if (v.y() != 0.0) {
+      const XMLAttribute* xa = n.xml->FindAttribute(a.name.c_str());
+      const int line = xa != nullptr && xa->GetLineNum() > 0 ? xa->GetLineNum() : n.line;
+      spec_fail(file, line, node_label(n),
+                "attribute '" + a.name + "' = '" + n.raw.at(a.name) +
+                    "' has y = " + format_real(v.y()) +
+                    "; a 2D fluid scene (dimension=\"2\") lies in the x-z plane; allowed: "
+                    "\"x 0 z\"");
+    }
+  }
+  for (const auto& c : n.children)
+    check_plane(*c, file);
+}
+
+bool flag_at(const Node& n, const std::string& a) {
+  return std::get<std::string>(n.values.at(a)) == "true";
+}
+
+template <class T>
+std::optional<T> optional_real(const Node& n, const std::string& a) {
+  if (!n.given(a))
+    return std::nullopt;
+  return static_cast<T>(std::get<double>(n.values.at(a)));
+}
+
+sph::FluidSceneSpec build_fluid(const Node& n, const std::string& file) {
+  sph::FluidSceneSpec f;
+  f.file = file;
+  f.line = n.line;
+  f.dimension = static_cast<int>(std::get<long>(n.values.at("dimension")));
+  f.dp = std::get<double>(n.values.at("dp"));
+  const auto word = [&](const char* a) { return std::get<std::string>(n.values.at(a)); };
+  const auto real = [&](const char* a) { return std::get<double>(n.values.at(a)); };
+  f.kernel = word("kernel") == "cubic_spline" ? sph::Kernel::CubicSpline : sph::Kernel::Wendland;
+  f.coefh = real("coefh");
+  f.rho0 = real("rho0");
+  f.gamma = real("gamma");
+  f.coefsound = real("coefsound");
+  f.c0 = optional_real<double>(n, "c0");
+  f.h_swl = optional_real<double>(n, "h_swl");
+  f.viscosity =
+      word("viscosity") == "laminar" ? sph::Viscosity::Laminar : sph::Viscosity::Artificial;
+  f.alpha = real("alpha");
+  f.nu = real("nu");
+  const std::string diffusion = word("diffusion");
+  f.diffusion = diffusion == "molteni" ? sph::DensityDiffusion::Molteni
+                : diffusion == "none"  ? sph::DensityDiffusion::None
+                                       : sph::DensityDiffusion::Fourtakas;
+  f.delta = real("delta");
+  f.scheme = word("scheme") == "verlet" ? sph::TimeScheme::Verlet : sph::TimeScheme::Symplectic;
+  f.verlet_euler_every = static_cast<int>(std::get<long>(n.values.at("verlet_euler_every")));
+  f.cfl = real("cfl");
+  f.boundary = word("boundary") == "mdbc" ? sph::BoundaryMethod::Mdbc : sph::BoundaryMethod::Dbc;
+  f.deterministic = word("deterministic") == "true";
+  f.neighbour_skin = real("neighbour_skin");
+  for (const auto& c : n.children) {
+    const std::string& tag = c->def->name;
+    const std::string name = c->given("name") ? str_at(*c, "name") : std::string();
+    if (tag == "domain") {
+      f.domain_lo = vec_at(*c, "lo");
+      f.domain_hi = vec_at(*c, "hi");
+      const std::string periodic = str_at(*c, "periodic");
+      f.periodic_x = periodic == "x" || periodic == "xy";
+      f.periodic_y = periodic == "y" || periodic == "xy";
+      f.domain_line = c->line;
+    } else if (tag == "fluid_box") {
+      sph::FluidBoxSpec b;
+      b.name = name;
+      b.lo = vec_at(*c, "lo");
+      b.hi = vec_at(*c, "hi");
+      b.velocity = vec_at(*c, "velocity");
+      b.hydrostatic = flag_at(*c, "hydrostatic");
+      b.surface = optional_real<double>(*c, "surface");
+      b.line = c->line;
+      f.fluid_boxes.push_back(b);
+    } else if (tag == "tank") {
+      sph::TankSpec t;
+      t.name = name;
+      t.lo = vec_at(*c, "lo");
+      t.hi = vec_at(*c, "hi");
+      t.layers = static_cast<int>(int_at(*c, "layers"));
+      t.line = c->line;
+      f.tanks.push_back(t);
+    } else if (tag == "boundary_box") {
+      sph::BoundaryBoxSpec b;
+      b.name = name;
+      b.lo = vec_at(*c, "lo");
+      b.hi = vec_at(*c, "hi");
+      b.line = c->line;
+      f.boundary_boxes.push_back(b);
+    } else if (tag == "boundary_cylinder") {
+      sph::BoundaryCylinderSpec b;
+      b.name = name;
+      b.base = vec_at(*c, "base");
+      if (c->given("axis"))
+        b.axis = vec_at(*c, "axis");
+      b.radius = real_at(*c, "radius");
+      b.length = optional_real<double>(*c, "length");
+      b.filled = flag_at(*c, "filled");
+      b.layers = static_cast<int>(int_at(*c, "layers"));
+      b.line = c->line;
+      f.cylinders.push_back(b);
+    } else if (tag == "gauge") {
+      sph::GaugeSceneSpec g;
+      g.name = name;
+      g.quantity = *sph::gauge_quantity_from_word(str_at(*c, "quantity"));
+      g.point = vec_at(*c, "point");
+      g.interval = real_at(*c, "interval");
+      g.line = c->line;
+      f.gauges.push_back(g);
+    } else if (tag == "wavemaker") {
+      sph::WavemakerSceneSpec w;
+      const bool regular = str_at(*c, "wave") == "regular";
+      w.wave = regular ? sph::WaveKind::Regular : sph::WaveKind::Jonswap;
+      const char* needed[2] = {regular ? "height" : "hs", regular ? "period" : "tp"};
+      for (const char* a : needed) {
+        if (!c->given(a)) {
+          const AttrDef* d = c->def->find_attr(a);
+          spec_fail(file, c->line, node_label(*c),
+                    std::string("missing attribute '") + a + "' (" + allowed_text(*d) +
+                        "), required with wave=\"" + str_at(*c, "wave") + "\"");
+        }
+      }
+      if (regular) {
+        w.order = int_at(*c, "order") == 1 ? hydro::WaveOrder::First : hydro::WaveOrder::Second;
+        w.height = real_at(*c, "height");
+        w.period = real_at(*c, "period");
+      } else {
+        w.jonswap.hs = real_at(*c, "hs");
+        w.jonswap.tp = real_at(*c, "tp");
+        w.jonswap.gamma = real_at(*c, "gamma");
+        w.jonswap.seed = static_cast<std::uint64_t>(int_at(*c, "seed"));
+        w.jonswap.components = static_cast<int>(int_at(*c, "components"));
+      }
+      w.depth = optional_real<double>(*c, "depth");
+      w.ramp_periods = real_at(*c, "ramp_periods");
+      w.x = real_at(*c, "x");
+      w.layers = static_cast<int>(int_at(*c, "layers"));
+      w.record_interval = real_at(*c, "record_interval");
+      w.line = c->line;
+      f.wavemaker = w;
+    } else if (tag == "damping_zone") {
+      sph::DampingZoneSceneSpec z;
+      z.start = real_at(*c, "start");
+      z.end = real_at(*c, "end");
+      z.beta = real_at(*c, "beta");
+      z.line = c->line;
+      f.damping_zones.push_back(z);
+    } else if (tag == "output") {
+      f.output.interval = optional_real<double>(*c, "interval");
+      f.output.boundary_particles = str_at(*c, "particles") == "all";
+      f.output.line = c->line;
+    }
+  }
+  if (f.dimension == 2)
+    check_plane(n, file);
+  return f;
+}
+
+// Stems in a fluid case are coupled to it: 3D only; <coupling> only with a 3D fluid, its
+// envelope not smaller than the stem.
+// Checked before the fluid is built (a 2D scene's plane check would hide the real problem).
+void check_stem_coupling(const Node& root, const std::string& file) {
+  const Node* fluid = nullptr;
+  for (const auto& c : root.children) {
+    if (c->def->name == "fluid")
+      fluid = c.get();
+  }
+  for (const auto& c : root.children) {
+    if (c->def->name != "stem")
+      continue;
+    const std::string label = node_label(*c);
+    if (fluid != nullptr && int_at(*fluid, "dimension") == 2) {
+      spec_fail(file, c->line, label,
+                "a stem in a 2D fluid scene (<fluid> at line " + std::to_string(fluid->line) +
+                    ", attribute 'dimension' = '2') cannot be coupled: the fluid-stem coupling "
+                    "is 3D only; allowed: <fluid dimension=\"3\"> with stems, or a 2D fluid "
+                    "without <stem>");
+    }
+    for (const auto& k : c->children) {
+      if (k->def->name != "coupling")
+        continue;
+      if (fluid == nullptr) {
+        spec_fail(file, k->line, node_label(*k),
+                  "a stem is coupled only to a <fluid> scene, and the case has none; allowed: "
+                  "<coupling> in a case with <fluid dimension=\"3\">");
+      }
+      if (!k->given("envelope"))
+        continue;
+      const double envelope = real_at(*k, "envelope");
+      const double diameter = real_at(*c, "diameter");
+      if (envelope < diameter) {
+        const XMLAttribute* xa = k->xml->FindAttribute("envelope");
+        const int line = xa != nullptr && xa->GetLineNum() > 0 ? xa->GetLineNum() : k->line;
+        spec_fail(file, line, node_label(*k),
+                  "attribute 'envelope' = '" + k->raw.at("envelope") +
+                      "' m is smaller than the stem's diameter " + format_real(diameter) +
+                      " m; allowed: envelope >= diameter (the envelope encloses the stem)");
+      }
+    }
+  }
+}
+
 CaseSpec build_case(const Node& root, const std::string& file) {
+  check_stem_coupling(root, file);
   CaseSpec spec;
   spec.file = file;
   spec.name = str_at(root, "name");
@@ -812,10 +1075,28 @@ CaseSpec build_case(const Node& root, const std::string& file) {
       spec.run.end_time = real_at(*c, "end_time");
       spec.run.output_interval = real_at(*c, "output_interval");
       spec.run.static_tolerance = real_at(*c, "tolerance");
+      spec.run_line = c->line;
     } else if (tag == "stem") {
       spec.stems.push_back(build_stem(*c));
     } else if (tag == "hydrodynamics") {
       spec.hydrodynamics = build_hydrodynamics(*c, file);
+    } else if (tag == "fluid") {
+      spec.fluid = build_fluid(*c, file);
+    }
+  }
+  if (spec.fluid) {
+    if (spec.fluid->dimension == 2 && spec.gravity) {
+      for (const auto& c : root.children) {
+        if (c->def->name == "gravity")
+          check_plane(*c, file);
+      }
+    }
+    if (spec.gravity)
+      spec.fluid->gravity = spec.gravity->acceleration;
+    if (spec.run.mode == RunSpec::Mode::Static) {
+      spec_fail(file, spec.run_line, "<run>",
+                "attribute 'mode' = 'static' is not possible with a <fluid> scene (line " +
+                    std::to_string(spec.fluid->line) + "); allowed: mode=\"dynamic\"");
     }
   }
   return spec;

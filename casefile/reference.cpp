@@ -70,7 +70,7 @@ std::string key_prefix(const ElementDef& e, bool with_selector) {
   if (!parent->parent.empty())
     prefix = key_prefix(*parent, with_selector) + ".";
   prefix += e.name;
-  if (with_selector && e.occurs == Occurs::OneOrMore)
+  if (with_selector && repeatable(e.occurs))
     prefix += "[NAME]";
   return prefix;
 }
@@ -78,7 +78,7 @@ std::string key_prefix(const ElementDef& e, bool with_selector) {
 bool has_multi_ancestor(const ElementDef& e) {
   for (const ElementDef* p = &e; p != nullptr && !p->parent.empty();
        p = find_element_anywhere(p->parent)) {
-    if (p->occurs == Occurs::OneOrMore)
+    if (repeatable(p->occurs))
       return true;
   }
   return false;
@@ -178,9 +178,11 @@ std::string format_reference_markdown() {
          "before any other key.\n"
       << "- Nested elements chain with dots: `stem.line_load.q=0.004`, "
          "`stem.tip_load.force=0 0 -1e-3`.\n"
-      << "- An element that may appear more than once (`<stem>`) is selected by its name: "
-         "`stem[NAME].segments=40`. Without `[NAME]` the key is allowed only when the case has "
-         "exactly one such element.\n"
+      << "- An element that may appear more than once (`<stem>`; in `<fluid>`: `<fluid_box>`, "
+         "`<tank>`, `<boundary_box>`, `<boundary_cylinder>`, `<gauge>`) is selected by its "
+         "name: `stem[NAME].segments=40`, `fluid.gauge[p1].interval=0.01`. Without `[NAME]` the "
+         "key is allowed only when the case has exactly one such element, e.g. "
+         "`fluid.fluid_box.hi=0.4 0 0.3`.\n"
       << "- A missing at-most-once element on the path (e.g. `<line_load>`, `<solver>`) is "
          "created, so a sweep can add a load; its required attributes must then be set too.\n"
       << "- Later `--set`s win over earlier ones. Unknown elements or attributes in a key, a "

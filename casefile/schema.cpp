@@ -11,6 +11,8 @@
 #include <sstream>
 
 #include "casefile/case_spec.hpp"
+#include "sph/model.hpp"
+#include "sph/scene.hpp"
 
 namespace kelp::casefile {
 
@@ -121,6 +123,344 @@ RuleDef rule(RuleDef::Kind kind, std::string a, std::string b, std::string why =
   return r;
 }
 
+AttrDef optional_name(std::string doc) {
+  AttrDef a = name_attr(std::move(doc));
+  a.required = false;
+  return a;
+}
+
+const char* word_of(sph::Kernel k) {
+  return k == sph::Kernel::Wendland ? "wendland" : "cubic_spline";
+}
+const char* word_of(sph::Viscosity v) {
+  return v == sph::Viscosity::Artificial ? "artificial" : "laminar";
+}
+const char* word_of(sph::DensityDiffusion d) {
+  switch (d) {
+    case sph::DensityDiffusion::Fourtakas:
+      return "fourtakas";
+    case sph::DensityDiffusion::Molteni:
+      return "molteni";
+    case sph::DensityDiffusion::None:
+      return "none";
+  }
+  return "";
+}
+const char* word_of(sph::TimeScheme t) {
+  return t == sph::TimeScheme::Symplectic ? "symplectic" : "verlet";
+}
+
+// The SPH fluid scene: <fluid> and its children. Defaults come from sph::FluidOptions and the
+// scene structs (sph/scene.hpp). To add an element: one ElementDef here (parent "fluid"), one
+// field in sph::FluidSceneSpec, one branch in casefile/parser.cpp build_fluid().
+void add_fluid_elements(std::vector<ElementDef>& s) {
+  using K = RuleDef::Kind;
+  const sph::FluidOptions<3> o;
+  const sph::TankSpec tank_defaults;
+  const sph::BoundaryCylinderSpec cylinder_defaults;
+
+  ElementDef fluid;
+  fluid.name = "fluid";
+  fluid.parent = "kelp";
+  fluid.doc =
+      "A weakly-compressible SPH fluid scene (DualSPHysics formulation, docs/SPH.md): the "
+      "options here, the <domain>, and the parts built on one particle lattice x = (k + 1/2) "
+      "dp: <fluid_box>, <tank>, <boundary_box>, <boundary_cylinder>; <gauge>s and snapshot "
+      "<output>. Gravity: the case's <gravity> (absent: none). All vectors are \"x y z\" in "
+      "the world frame, z up; a 2D scene (dimension 2) lies in the x-z plane and every vector "
+      "must have y = 0.";
+  fluid.attrs = {
+      required(integer("dimension", between(2, false, 3, false),
+                       "2: a plane scene in x-z; 3: a 3D scene.")),
+      required(real("dp", "m", greater_than(0.0), "Initial particle spacing.")),
+      with_default(word("kernel", {"wendland", "cubic_spline"},
+                        "Smoothing kernel: Wendland C2, or the cubic spline (with Monaghan's "
+                        "tensile correction)."),
+                   word_of(o.kernel)),
+      with_default(
+          real("coefh", "", greater_than(0.0), "Smoothing length h = coefh sqrt(dimension) dp."),
+          format_real(o.coefh)),
+      with_default(real("rho0", "kg/m^3", greater_than(0.0), "Reference density."),
+                   format_real(o.rho0)),
+      with_default(real("gamma", "", at_least(1.0), "Tait exponent."), format_real(o.gamma)),
+      with_default(real("coefsound", "", greater_than(0.0),
+                        "c0 = coefsound sqrt(|g| h_swl) unless c0 is given."),
+                   format_real(o.coefsound)),
+      real("c0", "m/s", greater_than(0.0), "Reference speed of sound (instead of coefsound)."),
+      real("h_swl", "m", greater_than(0.0),
+           "Still-water depth for c0. Absent: the height of the fluid at t = 0 (highest minus "
+           "lowest fluid particle, plus dp)."),
+      with_default(word("viscosity", {"artificial", "laminar"},
+                        "artificial: Monaghan's artificial viscosity (alpha); laminar: Lo & "
+                        "Shao's laminar viscosity (nu)."),
+                   word_of(o.viscosity)),
+      with_default(real("alpha", "", at_least(0.0), "Artificial viscosity coefficient."),
+                   format_real(o.alpha)),
+      with_default(real("nu", "m^2/s", at_least(0.0), "Kinematic viscosity (laminar)."),
+                   format_real(o.nu)),
+      with_default(word("diffusion", {"fourtakas", "molteni", "none"},
+                        "Density diffusion: Fourtakas et al. 2019 (hydrostatic-corrected), "
+                        "Molteni & Colagrossi 2009, or none."),
+                   word_of(o.diffusion)),
+      with_default(real("delta", "", at_least(0.0), "Density diffusion coefficient."),
+                   format_real(o.delta)),
+      with_default(word("scheme", {"symplectic", "verlet"},
+                        "Time integration: symplectic predictor-corrector or Verlet."),
+                   word_of(o.scheme)),
+      with_default(
+          integer("verlet_euler_every", at_least(1), "Verlet: every n-th step is an Euler step."),
+          format_int(o.verlet_euler_every)),
+      with_default(
+          real("cfl", "", between(0.0, true, 1.0, false), "CFL number of the variable time step."),
+          format_real(o.cfl)),
+      with_default(word("boundary", {"dbc", "mdbc"},
+                        "Boundary condition: dbc, dynamic boundary particles (Crespo et al. "
+                        "2007); mdbc, modified DBC (English et al. 2022): each boundary "
+                        "particle takes the first-order corrected density of the fluid at its "
+                        "ghost node mirrored across the wall surface of its <tank>, "
+                        "<boundary_box> or <boundary_cylinder> (docs/SPH.md)."),
+                   "dbc"),
+      with_default(word("deterministic", {"true", "false"},
+                        "true: every particle sums its own pairs in a fixed order, bitwise "
+                        "identical for any thread count (about 2x slower); false: each pair "
+                        "once from a neighbour list, thread-count independent to round-off."),
+                   o.deterministic ? "true" : "false"),
+      with_default(real("neighbour_skin", "", at_least(0.0),
+                        "Skin of the neighbour list as a fraction of 2h (rebuilt when a "
+                        "particle has moved half of it); 0: rebuilt every evaluation."),
+                   format_real(o.neighbour_skin)),
+  };
+  fluid.rules = {
+      rule(K::AtMostOneOf, "c0", "coefsound", "c0 replaces coefsound sqrt(|g| h_swl)"),
+      RuleDef{K::OnlyWhenWord, "alpha", "viscosity", "artificial", ""},
+      RuleDef{K::OnlyWhenWord, "nu", "viscosity", "laminar", ""},
+      RuleDef{K::OnlyWhenWord, "verlet_euler_every", "scheme", "verlet", ""},
+      rule(K::AtLeastOneChildOf, "fluid_box", "", "the water"),
+      rule(K::ExcludesElement, "", "buoyancy",
+           "a stem in the fluid gets its buoyancy from the fluid pressure"),
+      rule(K::ExcludesElement, "", "hydrodynamics",
+           "a stem in the fluid gets its hydrodynamic forces from the fluid"),
+  };
+  s.push_back(fluid);
+
+  ElementDef domain;
+  domain.name = "domain";
+  domain.parent = "fluid";
+  domain.occurs = Occurs::RequiredOnce;
+  domain.doc =
+      "The simulation box. Every particle must start inside it; a particle that leaves it on a "
+      "non-periodic axis stops the run with a diagnosis. Periodic axes wrap positions into "
+      "[lo, hi) and need a length that is a whole number of dp.";
+  domain.attrs = {
+      required(vector3("lo", "m", false, "Lower corner.")),
+      required(vector3("hi", "m", false, "Upper corner.")),
+      with_default(word("periodic", {"none", "x", "y", "xy"}, "Periodic axes (y only in 3D)."),
+                   "none"),
+  };
+  s.push_back(domain);
+
+  ElementDef box;
+  box.name = "fluid_box";
+  box.parent = "fluid";
+  box.occurs = Occurs::ZeroOrMore;
+  box.doc =
+      "A block of fluid particles: the lattice points strictly inside [lo, hi] (lo and hi on "
+      "multiples of dp give (hi - lo)/dp particles per axis), mass rho0 dp^dimension. Fluid "
+      "inside a <boundary_cylinder> is removed; fluid that shares lattice points with a wall "
+      "or another box is an error. With hydrostatic=\"true\" the density starts at rho0 (1 + "
+      "rho0 |g| (surface - z)/B)^(1/gamma), B = c0^2 rho0/gamma, and so do the boundary "
+      "particles within 2h of the box's particles.";
+  box.attrs = {
+      optional_name("Name, used in messages and --set keys (fluid.fluid_box[NAME].lo)."),
+      required(vector3("lo", "m", false, "Lower corner.")),
+      required(vector3("hi", "m", false, "Upper corner.")),
+      with_default(vector3("velocity", "m/s", false, "Initial velocity."), "0 0 0"),
+      with_default(word("hydrostatic", {"true", "false"},
+                        "true: hydrostatic initial density below 'surface'; false: rho0."),
+                   "true"),
+      real("surface", "m", Range{},
+           "Height of the free surface of the hydrostatic profile. Absent: hi's z."),
+  };
+  box.rules = {RuleDef{K::OnlyWhenWord, "surface", "hydrostatic", "true", ""}};
+  s.push_back(box);
+
+  ElementDef tank;
+  tank.name = "tank";
+  tank.parent = "fluid";
+  tank.occurs = Occurs::ZeroOrMore;
+  tank.doc =
+      "An open-top tank of fixed boundary particles around the inner region [lo, hi]: 'layers' "
+      "layers under lo's z and outside the side walls (x and, in 3D, y), up to hi's z. "
+      "Periodic axes get no walls.";
+  tank.attrs = {
+      optional_name("Name, used in messages and --set keys."),
+      required(vector3("lo", "m", false, "Lower corner of the inner (fluid) region.")),
+      required(vector3("hi", "m", false, "Upper corner of the inner region (top of the walls).")),
+      with_default(integer("layers", between(1, false, 20, false),
+                           "Wall thickness in particle layers (DBC needs about 2h/dp)."),
+                   format_int(tank_defaults.layers)),
+  };
+  s.push_back(tank);
+
+  ElementDef bbox;
+  bbox.name = "boundary_box";
+  bbox.parent = "fluid";
+  bbox.occurs = Occurs::ZeroOrMore;
+  bbox.doc =
+      "A solid block of fixed boundary particles: the lattice points strictly inside [lo, hi] "
+      "(obstacles, floors, walls).";
+  bbox.attrs = {
+      optional_name("Name, used in messages and --set keys."),
+      required(vector3("lo", "m", false, "Lower corner.")),
+      required(vector3("hi", "m", false, "Upper corner.")),
+  };
+  s.push_back(bbox);
+
+  ElementDef cyl;
+  cyl.name = "boundary_cylinder";
+  cyl.parent = "fluid";
+  cyl.occurs = Occurs::ZeroOrMore;
+  cyl.doc =
+      "A cylinder of fixed boundary particles (e.g. a rigid stem): rings of spacing about dp on "
+      "the radii radius - (k + 1/2) dp, k < layers (down to the axis when filled), stacked "
+      "every dp along the axis from 'base' over 'length'. In 2D it is a circle in the x-z "
+      "plane (centre 'base'; no length; axis absent or \"0 1 0\"). Fluid particles closer "
+      "than radius + dp/2 to the axis are removed.";
+  cyl.attrs = {
+      optional_name("Name, used in messages and --set keys."),
+      required(vector3("base", "m", false, "Centre of the base (2D: the centre).")),
+      vector3("axis", "", true, "Axis direction (3D; absent: \"0 0 1\"), normalised on parse."),
+      required(real("radius", "m", greater_than(0.0), "Outer radius; at least dp.")),
+      real("length", "m", greater_than(0.0), "Length along the axis; required in 3D."),
+      with_default(
+          word("filled", {"true", "false"}, "true: rings down to the axis; false: 'layers' rings."),
+          cylinder_defaults.filled ? "true" : "false"),
+      with_default(integer("layers", between(1, false, 20, false), "Rings of a hollow cylinder."),
+                   format_int(cylinder_defaults.layers)),
+  };
+  s.push_back(cyl);
+
+  ElementDef gauge;
+  gauge.name = "gauge";
+  gauge.parent = "fluid";
+  gauge.occurs = Occurs::ZeroOrMore;
+  gauge.doc =
+      "A point gauge written to gauge_<name>.csv during the run (definitions: docs/SPH.md, "
+      "Gauges): velocity or pressure by Shepard-normalised kernel interpolation over the fluid "
+      "particles at 'point', or the free-surface elevation on the vertical line through "
+      "'point' (its z is not used): the first upward crossing of the fluid fraction "
+      "sum V_j W = 1/2.";
+  gauge.attrs = {
+      name_attr("Gauge name, unique among gauges; used in the CSV file name."),
+      required(word("quantity", {"velocity", "pressure", "elevation"},
+                    "velocity [m/s], pressure [Pa] or elevation (absolute z of the free "
+                    "surface) [m].")),
+      required(vector3("point", "m", false, "Gauge position.")),
+      with_default(real("interval", "s", at_least(0.0),
+                        "Time between samples (the first step at or after each multiple); 0: "
+                        "every time step."),
+                   "0"),
+  };
+  gauge.rules = {rule(K::UniqueAmongSiblings, "name", "")};
+  s.push_back(gauge);
+
+  ElementDef out;
+  out.name = "output";
+  out.parent = "fluid";
+  out.doc =
+      "Particle snapshots in fluid.h5 with the ParaView index fluid.xmf (docs/OUTPUT.md). "
+      "Absent: every particle at the <run> output_interval.";
+  out.attrs = {
+      real("interval", "s", greater_than(0.0),
+           "Time between snapshots. Absent: the <run> output_interval."),
+      with_default(word("particles", {"all", "fluid"},
+                        "all: fluid and boundary particles; fluid: fluid particles only."),
+                   "all"),
+  };
+  s.push_back(out);
+
+  // The numerical wave flume (docs/WAVES.md). Not named `waves`: <hydrodynamics> has that child.
+  const sph::WavemakerSceneSpec wave_defaults;
+  const hydro::JonswapSpec jonswap_defaults;
+  ElementDef wm;
+  wm.name = "wavemaker";
+  wm.parent = "fluid";
+  wm.doc =
+      "A piston wavemaker (docs/WAVES.md): a paddle of 'layers' layers of moving boundary "
+      "particles behind the face at 'x', across the <tank> whose inner x range holds x (its "
+      "full inner width, from its bed to the top of its walls), moved rigidly along x by "
+      "X(t). wave=\"regular\": X = r (S0/2) sin wt + r^2 X2 sin 2wt, S0 = H / m1 with Biesel's "
+      "transfer m1 = 2 sinh^2 kh / (sinh kh cosh kh + kh), X2 Madsen's (1971) second-order term "
+      "(order 2 only); wave=\"jonswap\": a seeded JONSWAP sea, each component by its own Biesel "
+      "transfer (1st order). r: a half-cosine ramp over ramp_periods (peak) periods. The tank "
+      "must leave room behind the paddle for its largest excursion. The paddle motion and the "
+      "fluid's force on it are written to paddle.csv. Ursell-number and breaking (Miche) "
+      "warnings are printed by kelp info and kelp run. boundary=\"dbc\" only.";
+  wm.attrs = {
+      with_default(word("type", {"piston"}, "Paddle type."), "piston"),
+      with_default(word("wave", {"regular", "jonswap"},
+                        "regular: a Stokes wave of height 'height' and period 'period'; jonswap: "
+                        "an irregular sea of spectrum hs, tp, gamma."),
+                   "regular"),
+      with_default(integer("order", between(1, false, 2, false),
+                           "Regular waves: 1, Biesel only; 2, with Madsen's second-order paddle "
+                           "term (no spurious free second harmonic)."),
+                   "2"),
+      real("height", "m", greater_than(0.0), "Regular waves: wave height H (required)."),
+      real("period", "s", greater_than(0.0), "Regular waves: wave period T (required)."),
+      real("depth", "m", greater_than(0.0),
+           "Water depth at the paddle for the transfer function. Absent: the <fluid> h_swl."),
+      with_default(real("ramp_periods", "", at_least(0.0),
+                        "Ramp-up time in wave periods (jonswap: peak periods)."),
+                   format_real(wave_defaults.ramp_periods)),
+      real("hs", "m", greater_than(0.0), "JONSWAP: significant wave height Hm0 (required)."),
+      real("tp", "s", greater_than(0.0), "JONSWAP: peak period (required)."),
+      with_default(real("gamma", "", at_least(1.0), "JONSWAP: peak enhancement factor."),
+                   format_real(jonswap_defaults.gamma)),
+      with_default(integer("seed", at_least(0), "JONSWAP: seed of the random phases."),
+                   format_int(static_cast<long>(jonswap_defaults.seed))),
+      with_default(integer("components", at_least(1), "JONSWAP: number of components."),
+                   format_int(jonswap_defaults.components)),
+      required(real("x", "m", Range{}, "Rest position of the paddle face (the fluid side).")),
+      with_default(
+          integer("layers", between(1, false, 20, false), "Paddle thickness in particle layers."),
+          format_int(wave_defaults.layers)),
+      with_default(real("record_interval", "s", at_least(0.0),
+                        "Time between paddle.csv samples; 0: every step."),
+                   format_real(wave_defaults.record_interval)),
+  };
+  wm.rules = {
+      RuleDef{K::OnlyWhenWord, "order", "wave", "regular", ""},
+      RuleDef{K::OnlyWhenWord, "height", "wave", "regular", ""},
+      RuleDef{K::OnlyWhenWord, "period", "wave", "regular", ""},
+      RuleDef{K::OnlyWhenWord, "hs", "wave", "jonswap", ""},
+      RuleDef{K::OnlyWhenWord, "tp", "wave", "jonswap", ""},
+      RuleDef{K::OnlyWhenWord, "gamma", "wave", "jonswap", ""},
+      RuleDef{K::OnlyWhenWord, "seed", "wave", "jonswap", ""},
+      RuleDef{K::OnlyWhenWord, "components", "wave", "jonswap", ""},
+  };
+  s.push_back(wm);
+
+  const sph::DampingZoneSceneSpec damping_defaults;
+  ElementDef dz;
+  dz.name = "damping_zone";
+  dz.parent = "fluid";
+  dz.occurs = Occurs::ZeroOrMore;
+  dz.doc =
+      "A damping zone (numerical beach) along x: after every step the fluid velocity is "
+      "multiplied by max(0, 1 - dt beta f), f = 0 before 'start', xi^2 in between (xi = (x - "
+      "start)/(end - start)), 1 from 'end' on; end < start damps towards -x. Both ends inside "
+      "the inner x range of a <tank> (or the <domain> without tanks). Make it 1-2 wavelengths "
+      "long (docs/WAVES.md).";
+  dz.attrs = {
+      required(real("start", "m", Range{}, "Where damping begins (f = 0).")),
+      required(real("end", "m", Range{}, "Where it reaches full strength (f = 1).")),
+      with_default(real("beta", "1/s", at_least(0.0), "Damping rate at full strength."),
+                   format_real(damping_defaults.beta)),
+  };
+  s.push_back(dz);
+}
+
 std::vector<ElementDef> build_schema() {
   const SolverSpec solver_defaults;
   const RunSpec run_defaults;
@@ -135,19 +475,22 @@ std::vector<ElementDef> build_schema() {
   kelp.name = "kelp";
   kelp.occurs = Occurs::RequiredOnce;
   kelp.doc =
-      "Root element of a case file: one scene of clamped flexible stems, integrated as a "
-      "multibody chain, optionally in a prescribed flow with Morison hydrodynamics "
-      "(<hydrodynamics>); SPH fluid elements are not part of the format yet.";
+      "Root element of a case file: one scene, either clamped flexible stems integrated as a "
+      "multibody chain (<stem>, optionally in a prescribed flow with Morison hydrodynamics, "
+      "<hydrodynamics>) or an SPH fluid scene (<fluid>).";
   kelp.attrs = {
       name_attr("Case name; used in output file names and reports."),
       text("description", "Free text describing the case."),
   };
+  kelp.rules = {rule(K::AtLeastOneChildOf, "stem fluid", "", "the scene")};
   s.push_back(kelp);
 
   ElementDef gravity;
   gravity.name = "gravity";
   gravity.parent = "kelp";
-  gravity.doc = "Uniform gravitational acceleration acting on every stem. Absent: no gravity.";
+  gravity.doc =
+      "Uniform gravitational acceleration acting on every stem and on the fluid. Absent: no "
+      "gravity. A 2D fluid scene lies in the x-z plane: give y = 0.";
   gravity.attrs = {
       required(vector3("acceleration", "m/s^2", false, "Acceleration vector, e.g. \"0 0 -9.81\".")),
   };
@@ -163,13 +506,17 @@ std::vector<ElementDef> build_schema() {
       with_default(real("fluid_density", "kg/m^3", greater_than(0.0), "Density of the fluid."),
                    format_real(buoyancy_defaults.fluid_density)),
   };
-  buoyancy.rules = {rule(K::RequiresElement, "", "gravity", "buoyancy is -rho_fluid V g")};
+  buoyancy.rules = {rule(K::RequiresElement, "", "gravity", "buoyancy is -rho_fluid V g"),
+                    rule(K::RequiresElement, "", "stem", "it acts on stems")};
   s.push_back(buoyancy);
 
   ElementDef solver;
   solver.name = "solver";
   solver.parent = "kelp";
-  solver.doc = "Settings of the SUNDIALS IDA integrator. Absent: all defaults.";
+  solver.doc =
+      "Settings of the SUNDIALS IDA integrator of the stems. Absent: all defaults. (The SPH "
+      "fluid's time step is set by <fluid> cfl.)";
+  solver.rules = {rule(K::RequiresElement, "", "stem", "it integrates stems")};
   solver.attrs = {
       with_default(real("rtol", "", between(0.0, true, 1e-2, false), "Relative tolerance."),
                    format_real(solver_defaults.rtol)),
@@ -191,11 +538,14 @@ std::vector<ElementDef> build_schema() {
   run.attrs = {
       required(word("mode", {"dynamic", "static"},
                     "dynamic: time history from the initial state; static: run the damped "
-                    "dynamics until the stems come to rest and report the equilibrium.")),
+                    "dynamics until the stems come to rest and report the equilibrium "
+                    "(stems only; a <fluid> scene runs dynamic).")),
       required(real("end_time", "s", greater_than(0.0),
                     "dynamic: simulated duration; static: time after which the search for "
                     "equilibrium gives up.")),
-      required(real("output_interval", "s", greater_than(0.0), "Time between output frames.")),
+      required(real("output_interval", "s", greater_than(0.0),
+                    "Time between output frames (fluid: between snapshots unless <output> "
+                    "interval is given).")),
       with_default(real("tolerance", "", greater_than(0.0),
                         "static only: converged when max speed * T1 < tolerance * L "
                         "(T1: first-mode period, L: stem length)."),
@@ -210,7 +560,7 @@ std::vector<ElementDef> build_schema() {
   ElementDef stem;
   stem.name = "stem";
   stem.parent = "kelp";
-  stem.occurs = Occurs::OneOrMore;
+  stem.occurs = Occurs::ZeroOrMore;
   stem.doc =
       "One flexible stem (Euler-Bernoulli rod), clamped at `base` and pointing along "
       "`direction`, discretised into rigid segments joined by bending/torsion springs.";
@@ -283,6 +633,51 @@ std::vector<ElementDef> build_schema() {
   initial_velocity.rules = {rule(K::PerpendicularToParent, "direction", "direction")};
   s.push_back(initial_velocity);
 
+  const StemCouplingSpec coupling_defaults;
+  ElementDef coupling;
+  coupling.name = "coupling";
+  coupling.parent = "stem";
+  coupling.doc =
+      "How the stem is coupled to a 3D <fluid> scene (docs/COUPLING.md). In a case with "
+      "<fluid dimension=\"3\"> every stem is two-way coupled to the fluid: boundary particles "
+      "on the stem move with its segments, the fluid's force on them drives the chain. The "
+      "stem's weight comes from its own density (<gravity>); buoyancy and hydrodynamic forces "
+      "come from the fluid. Absent: all defaults. Only in a case with a 3D <fluid>.";
+  coupling.attrs = {
+      real("envelope", "m", greater_than(0.0),
+           "Diameter of the cylinder of particles the fluid sees (>= diameter; e.g. 2 dp for a "
+           "stem thinner than 2 dp). The chain keeps the structural section's EI and mass. "
+           "Absent: the stem's diameter."),
+      with_default(word("lattice", {"cartesian", "cylindrical"},
+                        "Particles of a cross-section. cartesian: the fluid's lattice points "
+                        "within the envelope (matches the displaced fluid when the base is on "
+                        "a lattice corner, x = k dp); cylindrical: concentric rings (only for "
+                        "envelope >> dp)."),
+                   "cartesian"),
+      with_default(word("fill", {"filled", "shell"},
+                        "filled: a solid cylinder of particles; shell: only the outer "
+                        "shell_rings rings, the tip capped."),
+                   "filled"),
+      with_default(integer("shell_rings", between(1, false, 100, false),
+                           "Rings (cartesian: layers of dp) kept by fill=\"shell\"."),
+                   format_int(coupling_defaults.shell_rings)),
+      with_default(real("added_mass", "", at_least(0.0),
+                        "Artificial added mass per segment, as a multiple of rho0 A_section l "
+                        "(stabilises light stems; 0: off)."),
+                   format_real(coupling_defaults.added_mass)),
+      with_default(real("filter_time", "s", greater_than(0.0),
+                        "Smoothing time of the acceleration the added mass acts on (dt << "
+                        "filter_time << 1/omega_1 of the stem)."),
+                   format_real(coupling_defaults.filter_time)),
+      with_default(word("stages", {"corrector_only", "each_stage"},
+                        "When the chain advances in a symplectic step. corrector_only: once, "
+                        "under the mid-step force (exact momentum exchange); each_stage: at the "
+                        "predictor and the corrector."),
+                   "corrector_only"),
+  };
+  coupling.rules = {RuleDef{K::OnlyWhenWord, "shell_rings", "fill", "shell", ""}};
+  s.push_back(coupling);
+
   const HydrodynamicsSpec hydro_defaults;
   const WavesSpec waves_defaults;
   const CurrentSpec current_defaults;
@@ -321,6 +716,7 @@ std::vector<ElementDef> build_schema() {
       RuleDef{K::OnlyWhenWord, "cd", "drag", "constant", ""},
       rule(K::ExcludesElement, "", "buoyancy", "the hydrodynamics includes the buoyancy"),
       rule(K::ExactlyOneChildOf, "waves current velocity_record", ""),
+      rule(K::RequiresElement, "", "stem", "it acts on stems"),
   };
   s.push_back(hydro);
 
@@ -392,6 +788,7 @@ std::vector<ElementDef> build_schema() {
   };
   s.push_back(record);
 
+  add_fluid_elements(s);
   return s;
 }
 
@@ -524,14 +921,20 @@ std::string rule_text(const ElementDef& owner, const RuleDef& rule) {
     case RuleDef::Kind::ExcludesElement:
       out = "no <" + rule.b + "> element in <" + owner.parent + ">";
       break;
-    case RuleDef::Kind::ExactlyOneChildOf: {
+    case RuleDef::Kind::ExactlyOneChildOf:
+    case RuleDef::Kind::AtLeastOneChildOf: {
       std::istringstream names(rule.a);
       std::string n, list;
       while (names >> n)
         list += (list.empty() ? "<" : ", <") + n + ">";
-      out = "exactly one of " + list + " inside <" + owner.name + ">";
+      out =
+          (rule.kind == RuleDef::Kind::ExactlyOneChildOf ? "exactly one of " : "at least one of ") +
+          list + " inside <" + owner.name + ">";
       break;
     }
+    case RuleDef::Kind::AtMostOneOf:
+      out = "at most one of '" + rule.a + "' or '" + rule.b + "'";
+      break;
   }
   if (!rule.why.empty())
     out += " (" + rule.why + ")";
@@ -546,6 +949,8 @@ std::string occurs_text(Occurs occurs) {
       return "required, exactly once";
     case Occurs::OneOrMore:
       return "required, one or more";
+    case Occurs::ZeroOrMore:
+      return "optional, any number";
   }
   return "";
 }

@@ -42,7 +42,12 @@ struct AttrDef {
 };
 
 // How often an element may appear inside its parent.
-enum class Occurs { OptionalOnce, RequiredOnce, OneOrMore };
+enum class Occurs { OptionalOnce, RequiredOnce, OneOrMore, ZeroOrMore };
+
+// Elements that may appear more than once (selected by name in --set keys).
+inline bool repeatable(Occurs occurs) {
+  return occurs == Occurs::OneOrMore || occurs == Occurs::ZeroOrMore;
+}
 
 // A rule that ties attributes (or elements) together; checked after the attributes parse.
 struct RuleDef {
@@ -56,6 +61,8 @@ struct RuleDef {
     UniqueAmongSiblings,    // attribute a differs between all siblings of this element name
     ExcludesElement,        // element b must not be present in the same parent
     ExactlyOneChildOf,      // exactly one of the child elements listed in a (space-separated)
+    AtMostOneOf,            // attributes a and b are not both given
+    AtLeastOneChildOf,      // at least one of the child elements listed in a (space-separated)
   };
   Kind kind;
   std::string a;
@@ -95,7 +102,7 @@ std::string type_and_range_text(const AttrDef& attr);
 // The human-readable text of a rule of element `owner`, phrased as what is allowed, e.g.
 // "exactly one of 'shear_modulus' or 'poisson_ratio'", "output_interval <= end_time".
 std::string rule_text(const ElementDef& owner, const RuleDef& rule);
-// "optional, once" / "required, once" / "one or more".
+// "optional, once" / "required, once" / "one or more" / "any number".
 std::string occurs_text(Occurs occurs);
 
 // Spelling helpers for "did you mean": case-insensitive optimal-string-alignment distance,

@@ -1,6 +1,8 @@
 # kelp_hydro: reduced-order hydrodynamics (wave theory, prescribed flow fields, Morison load).
 add_library(kelp_hydro
   wave_theory.cpp
+  wavemaker.cpp
+  wave_analysis.cpp
   flow_field.cpp
   morison_load.cpp
 )

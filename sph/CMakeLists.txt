@@ -7,9 +7,15 @@ add_library(kelp_sph
   guards.cpp
   simulation.cpp
   geometry.cpp
+  damping_zone.cpp
+  wavemaker_driver.cpp
+  wave_flume.cpp
+  mdbc.cpp
+  gauges.cpp
+  scene.cpp
 )
 target_include_directories(kelp_sph PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(kelp_sph PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE kelp_warnings)
+target_link_libraries(kelp_sph PUBLIC kelp_hydro Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE kelp_warnings)
 # The interaction loops call sqrt on r^2 >= 0 and select between branch values; without errno
 # handling and with non-trapping math (no effect on results) they vectorise
 # (portable: no instruction-set flags).

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "sph/model.hpp"
@@ -11,32 +13,84 @@
 
 namespace kelp::sph {
 
-// Per-particle record the interaction pass gathers neighbours from (scratch, one per slot).
+// Per-particle record the deterministic pass gathers neighbours from (scratch, one per slot).
 template <int D>
 struct NeighbourRecord {
+  Real x[D];  // position (unused: the deterministic pass reads Rates::sorted_pos)
   Real v[D];
   Real rho, press, inv_rho, tensile, mass, fluid;  // fluid: 1 or 0
 };
 
+// Per-particle record of the default pass, in single precision (36 bytes in 3D instead of the
+// 96 of NeighbourRecord): gathered for the kept neighbours only, widened to double for the pair
+// terms. rho is stored as rho - rho0, so that density differences (density diffusion) keep
+// double-level absolute accuracy; positions stay in double (NeighbourList::pos_flat), and the
+// sums are accumulated in double. Relative error of each stored field <= 2^-24 (6e-8).
+template <int D>
+struct CompactRecord {
+  float v[D];
+  float rho_dev, press, inv_rho, tensile, mass, fluid;  // rho_dev: rho - rho0; fluid: 1 or 0
+};
+
+// Verlet neighbour list of the default (pair-once) pass: every pair (k, j), j > k, within
+// radius = 2h + skin at the build, in list order (cell order at the build), boundary-boundary
+// pairs left out. Reused while the particles (ids, kinds, slots) are unchanged and no particle
+// has moved more than skin/2 since the build, so it holds every pair within 2h at every
+// evaluation. Scratch of compute_rates; `grid` bins with cells of radius/2.
+template <int D>
+struct NeighbourList {
+  std::vector<std::size_t> slot;        // list index k -> particle slot at the build
+  std::vector<std::int64_t> id;         // particle id of k at the build
+  std::vector<ParticleKind> kind;       // kind of k at the build
+  std::vector<Vec<D>> pos;              // [m] position of k at the build
+  std::vector<std::size_t> start;       // row k: nbr[start[k] .. start[k + 1]), ascending
+  std::vector<std::uint32_t> nbr;       // list indices j > k
+  std::optional<CellGrid<D>> grid;      // binning of the build (cells >= radius/2, 5^D stencil)
+  Real radius = 0;                      // [m] 2h + skin
+  Real skin = 0;                        // [m]
+  long builds = 0;                      // number of builds so far
+  std::vector<std::vector<Real>> sums;  // per-thread sums of the pass (n records of D + 2)
+  std::vector<std::vector<std::uint32_t>> parts;  // per-thread rows of the build
+  std::vector<std::size_t> part_size;
+  std::vector<Real> pos_flat;             // [m] scratch of the pass: x of k at D * k (double)
+  std::vector<CompactRecord<D>> compact;  // scratch of the pass: record of k
+};
+
 template <int D>
 struct Rates {
-  std::vector<Vec<D>> acc;     // [m/s^2] total (gravity included) for fluid; 0 for boundary
-  std::vector<Real> drho;      // [kg/m^3/s]
-  std::vector<Real> press;     // [Pa] EOS pressure used in the pass
-  std::vector<Real> inv_rho;   // [m^3/kg] 1/rho (scratch)
-  std::vector<Real> tensile;   // cubic-spline tensile coefficient R (scratch)
-  std::vector<Real> visc_max;  // [1/s] max_j |v_ij . x_ij| / (r^2 + eta^2) (fluid)
+  // [m/s^2] fluid: total acceleration (gravity included); MovingBoundary: the fluid's force on
+  // the particle over its mass (pressure, viscous and tensile terms of its fluid neighbours,
+  // no gravity), so p.mass[i] * acc[i] is the force [N] (2D: N/m); FixedBoundary: 0.
+  std::vector<Vec<D>> acc;
+  std::vector<Real> drho;                       // [kg/m^3/s]
+  std::vector<Real> press;                      // [Pa] EOS pressure used in the pass
+  std::vector<Real> inv_rho;                    // [m^3/kg] 1/rho (scratch)
+  std::vector<Real> tensile;                    // cubic-spline tensile coefficient R (scratch)
+  std::vector<Real> visc_max;                   // [1/s] max_j |v_ij . x_ij| / (r^2 + eta^2) (fluid)
   std::vector<NeighbourRecord<D>> record;       // scratch of the pass
   std::vector<unsigned> fluid_before;           // scratch: fluid slots among order()[0 .. s)
   std::array<std::vector<Real>, D> sorted_pos;  // scratch: positions in cell order
+  NeighbourList<D> list;                        // scratch: default pass (deterministic = false)
   long interactions = 0;  // number of pairs within 2h summed (i,j and j,i both counted)
 };
 
-// One evaluation of the right-hand side. `grid` must be built on p.pos. Each particle's sums
-// are accumulated by one thread in a fixed neighbour order, so results do not depend on the
-// thread count.
+// One evaluation of the right-hand side.
+// - model.opt.deterministic = false (default): each pair within 2h is evaluated once, from
+//   out.list (rebuilt here when it is not reusable, see neighbour_list_reusable); its terms
+//   are added to both particles in per-thread sums, reduced in thread order, so results
+//   depend on the thread count at round-off level only. `grid` is not used (it may be stale).
+// - deterministic = true: `grid` must be built on p.pos; each particle's sums are accumulated
+//   by one thread in a fixed neighbour order (every pair evaluated from both sides), so
+//   results are bitwise identical for any thread count.
 template <int D>
 void compute_rates(const ParticleSet<D>& p, const CellGrid<D>& grid, const FluidModel<D>& model,
                    Rates<D>& out);
+
+// Whether compute_rates would reuse r.list for p: default pass, same particles in the same
+// slots, and no particle moved more than half the skin since the build. Simulation reorders
+// the particles by cell only when this is false (the list is about to be rebuilt).
+template <int D>
+bool neighbour_list_reusable(const ParticleSet<D>& p, const FluidModel<D>& model,
+                             const Rates<D>& r);
 
 }  // namespace kelp::sph

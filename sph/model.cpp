@@ -26,6 +26,9 @@ const char* to_string(Viscosity v) {
 const char* to_string(TimeScheme s) {
   return s == TimeScheme::Symplectic ? "Symplectic" : "Verlet";
 }
+const char* to_string(BoundaryMethod b) {
+  return b == BoundaryMethod::Dbc ? "Dbc" : "Mdbc";
+}
 const char* to_string(ParticleKind k) {
   switch (k) {
     case ParticleKind::Fluid:
@@ -60,7 +63,11 @@ FluidModel<D> make_fluid_model(const FluidOptions<D>& opt) {
   require(opt.cfl > 0 && opt.cfl <= 1, "cfl", opt.cfl, "must be in (0, 1]");
   require(opt.verlet_euler_every >= 1, "verlet_euler_every", opt.verlet_euler_every,
           "must be >= 1");
+  require(opt.boundary == BoundaryMethod::Dbc || opt.boundary == BoundaryMethod::Mdbc, "boundary",
+          static_cast<Real>(static_cast<int>(opt.boundary)), "must be Dbc or Mdbc");
   require(opt.reorder_every >= 1, "reorder_every", opt.reorder_every, "must be >= 1");
+  require(opt.neighbour_skin >= 0 && opt.neighbour_skin <= 1, "neighbour_skin",
+          opt.neighbour_skin, "must be in [0, 1] (fraction of the support radius 2h)");
   require(opt.dt_floor_fraction >= 0, "dt_floor_fraction", opt.dt_floor_fraction, "must be >= 0");
   Real c0 = 0;
   if (opt.c0) {

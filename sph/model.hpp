@@ -41,6 +41,19 @@ struct FluidOptions {
   Real dt_floor_fraction = 1.0e-3;
   Real dt_min = 0.0;      // [s] absolute floor
   int reorder_every = 1;  // reorder particles by cell every n steps
+  // Dbc or Mdbc (sph/mdbc.hpp; boundary particles need ghost offsets, ParticleSet::ghost).
+  BoundaryMethod boundary = BoundaryMethod::Dbc;
+  // Interaction pass (sph/interaction.hpp). false (default): each pair is evaluated once from a
+  // neighbour list reused over several steps, with per-thread sums: results depend on the
+  // thread count at round-off level only. true: each particle sums its own pairs in a fixed
+  // order (every pair evaluated from both sides, candidates from the cell grid): bitwise
+  // identical for any thread count, about 2x slower.
+  bool deterministic = false;
+  // Skin of the neighbour list, as a fraction of the support radius 2h: the list holds pairs
+  // within 2h (1 + neighbour_skin) and is rebuilt (and the particles reordered by cell) when a
+  // particle has moved more than half the skin since the last build. 0: rebuilt every
+  // evaluation. The pairs summed are those within 2h either way.
+  Real neighbour_skin = 0.1;
 };
 
 // Tait equation of state p = B ((rho/rho0)^gamma - 1), B = c0^2 rho0 / gamma.

@@ -72,7 +72,37 @@ class CellGrid {
   // in a fixed order (axis 0 fastest), so every particle sees its candidates in a fixed order.
   template <class F>
   void for_each_candidate_run(std::size_t i, F&& f) const {
-    const std::array<int, D>& ci = cell_of_slot_[i];
+    for_each_run_around(cell_of_slot_[i], f);
+  }
+
+  // The same runs around the cell that holds the point x (a point query, e.g. mDBC ghost
+  // nodes): every particle within min_cell of x is among the candidates. x outside the domain
+  // on a non-periodic axis is taken to the edge cell (then only candidates near the edge).
+  template <class F>
+  void for_each_candidate_run_at(const Vec<D>& x, F&& f) const {
+    for_each_run_around(cell_index(x), f);
+  }
+
+  // Calls f(j, x_i - x_j, |x_i - x_j|^2) for every particle j (j != i included or not: all
+  // candidates, i itself too) in the stencil cells around i's cell. The caller filters by
+  // radius.
+  template <class F>
+  void for_each_candidate(std::size_t i, const std::vector<Vec<D>>& pos, F&& f) const {
+    const Vec<D>& xi = pos[i];
+    for_each_candidate_run(i, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t s = begin; s < end; ++s) {
+        const std::size_t j = sorted_[s];
+        const Vec<D> d = any_periodic_ ? displacement(xi, pos[j]) : Vec<D>(xi - pos[j]);
+        f(j, d, d.squaredNorm());
+      }
+    });
+  }
+
+  bool any_periodic() const { return any_periodic_; }
+
+ private:
+  template <class F>
+  void for_each_run_around(const std::array<int, D>& ci, F& f) const {
     const int w = 2 * sub_ + 1;
     int n_off = 1;
     for (int k = 1; k < D; ++k)
@@ -118,24 +148,6 @@ class CellGrid {
     }
   }
 
-  // Calls f(j, x_i - x_j, |x_i - x_j|^2) for every particle j (j != i included or not: all
-  // candidates, i itself too) in the stencil cells around i's cell. The caller filters by
-  // radius.
-  template <class F>
-  void for_each_candidate(std::size_t i, const std::vector<Vec<D>>& pos, F&& f) const {
-    const Vec<D>& xi = pos[i];
-    for_each_candidate_run(i, [&](std::size_t begin, std::size_t end) {
-      for (std::size_t s = begin; s < end; ++s) {
-        const std::size_t j = sorted_[s];
-        const Vec<D> d = any_periodic_ ? displacement(xi, pos[j]) : Vec<D>(xi - pos[j]);
-        f(j, d, d.squaredNorm());
-      }
-    });
-  }
-
-  bool any_periodic() const { return any_periodic_; }
-
- private:
   std::array<int, D> cell_index(const Vec<D>& x) const;
 
   Domain<D> domain_;

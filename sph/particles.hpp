@@ -19,6 +19,7 @@ struct ParticleSet {
   std::vector<std::int64_t> id;    // stable id (slots are reordered by cell; ids are not)
   std::vector<int> group;          // motion group of moving boundaries (0 otherwise)
   std::vector<Vec<D>> pos0;        // reference position for imposed motion
+  std::vector<Vec<D>> ghost;       // mDBC ghost node offset x_g - x_b (zero for fluid)
 
   std::size_t size() const { return pos.size(); }
 
@@ -32,6 +33,7 @@ struct ParticleSet {
     kind.push_back(k);
     group.push_back(grp);
     pos0.push_back(x);
+    ghost.push_back(Vec<D>::Zero());
   }
 
   // Reorders every field: new slot k holds what old slot order[k] held.
@@ -62,6 +64,7 @@ void ParticleSet<D>::permute(const std::vector<std::size_t>& order) {
   apply_permutation(id, order);
   apply_permutation(group, order);
   apply_permutation(pos0, order);
+  apply_permutation(ghost, order);
 }
 
 template <int D>

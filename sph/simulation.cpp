@@ -1,9 +1,11 @@
-// The SPH time loop: symplectic predictor-corrector (default) and Verlet, DBC boundaries.
+// The SPH time loop: symplectic predictor-corrector (default) and Verlet, DBC or mDBC boundaries.
 #include "sph/simulation.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "sph/mdbc.hpp"
 
 namespace kelp::sph {
 
@@ -58,6 +60,9 @@ Real Simulation<D>::total_mass() const {
 
 template <int D>
 void Simulation<D>::reorder() {
+  // While the neighbour list stays valid its order is kept; reordered when it is rebuilt.
+  if (neighbour_list_reusable(p_, model_, rates_))
+    return;
   grid_.build(p_.pos);
   const std::vector<std::size_t> order = grid_.order();
   p_.permute(order);
@@ -67,7 +72,13 @@ void Simulation<D>::reorder() {
 
 template <int D>
 void Simulation<D>::evaluate(Real t) {
-  grid_.build(p_.pos);
+  // The default pass bins with its own list; the grid is for mDBC and the deterministic pass.
+  if (model_.opt.deterministic || model_.opt.boundary == BoundaryMethod::Mdbc)
+    grid_.build(p_.pos);
+  // mDBC: boundary densities from their ghost nodes at the current positions (the
+  // integrators leave these boundary densities alone, see keeps_mdbc_density).
+  if (model_.opt.boundary == BoundaryMethod::Mdbc)
+    update_mdbc_density(p_, grid_, model_);
   compute_rates(p_, grid_, model_, rates_);
   interactions_ += rates_.interactions;
   check_rates(p_, rates_, StepContext{t, steps_, steps_ > 0 ? &dt_ : nullptr, true});
@@ -96,6 +107,15 @@ void Simulation<D>::wrap_periodic() {
     grid_.wrap(x);
 }
 
+// mDBC boundary particles (non-zero ghost offset) take their density from the ghost-node pass
+// of each evaluation; the time integration does not update it (their DBC continuity rate is
+// ignored), so the density after a step is that of the latest evaluation.
+template <int D>
+bool Simulation<D>::keeps_mdbc_density(std::size_t i) const {
+  return model_.opt.boundary == BoundaryMethod::Mdbc && !is_fluid(p_.kind[i]) &&
+         p_.ghost[i].squaredNorm() > 0;
+}
+
 // DBC: boundary density is kept >= rho0 so that boundaries never attract fluid (DualSPHysics).
 template <int D>
 void Simulation<D>::clamp_boundary_density(std::size_t i) {
@@ -115,7 +135,8 @@ void Simulation<D>::symplectic_step(Real dt) {
   const Real half = 0.5 * dt;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    p_.rho[i] = r0[i] + half * rates_.drho[i];
+    if (!keeps_mdbc_density(static_cast<std::size_t>(i)))
+      p_.rho[i] = r0[i] + half * rates_.drho[i];
     if (is_fluid(p_.kind[i])) {
       p_.vel[i] = v0[i] + half * rates_.acc[i];
       p_.pos[i] = x0[i] + half * v0[i];
@@ -129,7 +150,8 @@ void Simulation<D>::symplectic_step(Real dt) {
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Real eps = -rates_.drho[i] / p_.rho[i] * dt;
-    p_.rho[i] = r0[i] * (2.0 - eps) / (2.0 + eps);
+    if (!keeps_mdbc_density(static_cast<std::size_t>(i)))
+      p_.rho[i] = r0[i] * (2.0 - eps) / (2.0 + eps);
     if (is_fluid(p_.kind[i])) {
       p_.vel[i] = v0[i] + dt * rates_.acc[i];
       p_.pos[i] = x0[i] + half * (v0[i] + p_.vel[i]);
@@ -157,7 +179,8 @@ void Simulation<D>::verlet_step(Real dt) {
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Vec<D> v = p_.vel[i];
     const Real rho = p_.rho[i];
-    p_.rho[i] = euler ? rho + dt * rates_.drho[i] : rho_prev_[i] + 2.0 * dt * rates_.drho[i];
+    if (!keeps_mdbc_density(static_cast<std::size_t>(i)))
+      p_.rho[i] = euler ? rho + dt * rates_.drho[i] : rho_prev_[i] + 2.0 * dt * rates_.drho[i];
     if (is_fluid(p_.kind[i])) {
       p_.pos[i] += dt * v + dt2 * rates_.acc[i];
       p_.vel[i] =

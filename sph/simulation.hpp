@@ -84,6 +84,7 @@ class Simulation {
   void impose_motion(Real t);
   void wrap_periodic();
   void clamp_boundary_density(std::size_t i);
+  bool keeps_mdbc_density(std::size_t i) const;
   void symplectic_step(Real dt);
   void verlet_step(Real dt);
 

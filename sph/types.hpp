@@ -19,6 +19,9 @@ enum class Kernel { Wendland, CubicSpline };
 enum class DensityDiffusion { None, Molteni, Fourtakas };
 enum class Viscosity { Artificial, Laminar };
 enum class TimeScheme { Symplectic, Verlet };
+// Boundary density: Dbc = continuity over fluid neighbours (Crespo et al. 2007); Mdbc =
+// first-order extrapolation from a ghost node mirrored into the fluid (English et al. 2022).
+enum class BoundaryMethod { Dbc, Mdbc };
 
 // Fluid particles move by the momentum equation; boundary particles (DBC) only evolve their
 // density. Fixed boundaries stay where they are; moving ones follow an imposed motion.
@@ -32,6 +35,7 @@ const char* to_string(Kernel k);
 const char* to_string(DensityDiffusion d);
 const char* to_string(Viscosity v);
 const char* to_string(TimeScheme s);
+const char* to_string(BoundaryMethod b);
 const char* to_string(ParticleKind k);
 
 }  // namespace kelp::sph

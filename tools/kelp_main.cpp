@@ -1,5 +1,7 @@
 // kelp: the command-line program. `kelp run CASE.xml --out DIR [--set KEY=VALUE ...]` runs a
-// case; `kelp check` validates one; `kelp format` prints the case-file format reference.
+// case (stems or an SPH fluid scene); `kelp check` validates one; `kelp info` prints a fluid
+// scene's figures before running it; `kelp format` prints the case-file format reference.
+#include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -8,6 +10,7 @@
 #include "casefile/parser.hpp"
 #include "io/run_output.hpp"
 #include "tools/run_driver.hpp"
+#include "tools/sph_driver.hpp"
 
 namespace {
 
@@ -20,17 +23,20 @@ constexpr int kExitOutput = 4;
 
 const char* kUsage =
     "usage:\n"
-    "  kelp run CASE.xml --out DIR [--set KEY=VALUE ...] [--quiet]\n"
+    "  kelp run CASE.xml --out DIR [--set KEY=VALUE ...] [--quiet] [--threads N]\n"
     "  kelp check CASE.xml [--set KEY=VALUE ...]\n"
+    "  kelp info CASE.xml [--set KEY=VALUE ...]   fluid scene: particles, h, c0, dt, memory\n"
     "  kelp format            print the case-file format reference (Markdown)\n"
     "  kelp --help | --version\n"
-    "--set overrides any case value, e.g. --set stem.segments=40 --set solver.rtol=1e-9\n"
+    "--set overrides any case value, e.g. --set stem.segments=40 --set fluid.dp=0.005\n"
+    "--threads N: OpenMP threads of the fluid (default: OMP_NUM_THREADS)\n"
     "(keys: docs/FORMAT.md). Exit codes: 0 ok, 1 usage, 2 bad case, 3 run failed, 4 output.\n";
 
 struct Args {
   std::string command, case_file, out_dir;
   std::vector<std::string> overrides;
   bool quiet = false;
+  int threads = 0;  // 0: OMP_NUM_THREADS decides
 };
 
 bool parse_args(int argc, char** argv, Args& a, std::string& error) {
@@ -54,6 +60,16 @@ bool parse_args(int argc, char** argv, Args& a, std::string& error) {
       a.overrides.push_back(value("--set"));
     } else if (arg.rfind("--set=", 0) == 0) {
       a.overrides.push_back(arg.substr(6));
+    } else if (arg == "--threads") {
+      const std::string v = value("--threads");
+      if (error.empty()) {
+        char* end = nullptr;
+        const long n = std::strtol(v.c_str(), &end, 10);
+        if (v.empty() || *end != '\0' || n < 1 || n > 4096)
+          error = "--threads needs a whole number >= 1, got '" + v + "'";
+        else
+          a.threads = static_cast<int>(n);
+      }
     } else if (arg == "--quiet") {
       a.quiet = true;
     } else if (!arg.empty() && arg[0] == '-') {
@@ -90,7 +106,7 @@ int main(int argc, char** argv) {
     std::cout << kelp::casefile::format_reference_markdown();
     return kExitOk;
   }
-  if (args.command != "run" && args.command != "check") {
+  if (args.command != "run" && args.command != "check" && args.command != "info") {
     std::cerr << "kelp: unknown command '" << args.command << "'\n" << kUsage;
     return kExitUsage;
   }
@@ -106,8 +122,29 @@ int main(int argc, char** argv) {
     return kExitCase;
   }
   if (args.command == "check") {
-    std::cout << "kelp: " << args.case_file << " is valid: case '" << spec.name << "', "
-              << spec.stems.size() << " stem(s)\n";
+    std::cout << "kelp: " << args.case_file << " is valid: case '" << spec.name << "', ";
+    if (spec.fluid)
+      std::cout << spec.fluid->dimension << "D SPH fluid scene"
+                << (spec.stems.empty()
+                        ? ""
+                        : " with " + std::to_string(spec.stems.size()) + " coupled stem(s)")
+                << "\n";
+    else
+      std::cout << spec.stems.size() << " stem(s)\n";
+    return kExitOk;
+  }
+  if (args.command == "info") {
+    if (!spec.fluid) {
+      std::cout << "kelp info: case '" << spec.name << "' (" << args.case_file
+                << "): " << spec.stems.size() << " stem(s), no fluid scene\n";
+      return kExitOk;
+    }
+    try {
+      kelp::app::print_fluid_info(spec, std::cout);
+    } catch (const kelp::casefile::CaseError& e) {
+      std::cerr << "kelp: error: " << e.what() << "\n";
+      return kExitCase;
+    }
     return kExitOk;
   }
   if (args.out_dir.empty()) {
@@ -118,7 +155,10 @@ int main(int argc, char** argv) {
     kelp::app::RunOptions options;
     options.output_dir = args.out_dir;
     options.progress = args.quiet ? nullptr : &std::cout;
-    const kelp::app::RunSummary summary = kelp::app::run_case(spec, options);
+    if (args.threads > 0)
+      kelp::app::set_threads(args.threads);
+    const kelp::app::RunSummary summary =
+        spec.fluid ? kelp::app::run_fluid_case(spec, options) : kelp::app::run_case(spec, options);
     if (summary.status != kelp::app::RunStatus::Completed) {
       if (args.quiet)
         std::cerr << "kelp: run failed: " << summary.diagnosis << "\n";

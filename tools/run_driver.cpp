@@ -22,13 +22,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// One stem of the scene and what the driver needs to report about it.
-struct StemRun {
-  std::string name;
-  std::unique_ptr<mb::ChainSystem> chain;
-  Eigen::Vector3d rest_tip = Eigen::Vector3d::Zero();
-};
-
 mb::ChainOptions chain_options(const casefile::SolverSpec& solver) {
   mb::ChainOptions o;
   o.integrator.rtol = solver.rtol;
@@ -86,17 +79,33 @@ std::shared_ptr<const hydro::FlowField> make_flow(const casefile::CaseSpec& spec
   }
 }
 
-// Builds one stem with exactly the loads its case declares.
-StemRun build_stem(const casefile::CaseSpec& spec, const casefile::StemCaseSpec& stem,
-                   const std::shared_ptr<const hydro::FlowField>& flow) {
-  StemRun run;
+void print_progress(std::ostream& out, double t, double end, double wall) {
+  const double eta = t > 0.0 ? wall * (end - t) / t : 0.0;
+  out << std::fixed << std::setprecision(4) << "  t = " << t << " / " << end << " s   wall "
+      << std::setprecision(1) << wall << " s   ETA " << eta << " s\n"
+      << std::defaultfloat << std::flush;
+}
+
+void print_relaxation(std::ostream& out, double t, double motion, double tolerance, double wall) {
+  out << std::fixed << std::setprecision(4) << "  t = " << t << " s   motion " << std::scientific
+      << std::setprecision(2) << motion << " (converged below " << tolerance << ")   wall "
+      << std::fixed << std::setprecision(1) << wall << " s\n"
+      << std::defaultfloat << std::flush;
+}
+
+}  // namespace
+
+StemChain build_stem_chain(const casefile::CaseSpec& spec, const casefile::StemCaseSpec& stem,
+                           const std::shared_ptr<const hydro::FlowField>& flow,
+                           const std::function<void(mb::ChainSystem&)>& extra_loads) {
+  StemChain run;
   run.name = stem.rod.name;
   const bool is_static = spec.run.mode == casefile::RunSpec::Mode::Static;
   mb::RodSpec rod = stem.rod;
   if (is_static)
     rod.damping_time = std::max(rod.damping_time, mb::relaxation_damping_time(rod));
   mb::ChainModel model = mb::discretise(rod);
-  run.chain = std::make_unique<mb::ChainSystem>(model, chain_options(spec.solver));
+  run.chain = std::make_shared<mb::ChainSystem>(model, chain_options(spec.solver));
   mb::ChainSystem& chain = *run.chain;
   if (spec.gravity) {
     chain.add_load(std::make_shared<mb::GravityLoad>(spec.gravity->acceleration));
@@ -130,6 +139,8 @@ StemRun build_stem(const casefile::CaseSpec& spec, const casefile::StemCaseSpec&
     chain.add_load(
         std::make_shared<mb::MassProportionalDamping>(mb::relaxation_damping_rate(chain.model())));
   }
+  if (extra_loads)
+    extra_loads(chain);
   mb::ChainState state = mb::rest_state(chain.model());
   run.rest_tip = mb::centreline_nodes(chain.model(), state).back();
   if (stem.initial_velocity) {
@@ -140,7 +151,38 @@ StemRun build_stem(const casefile::CaseSpec& spec, const casefile::StemCaseSpec&
   return run;
 }
 
-io::StemFrame frame_of(const mb::ChainSystem& chain) {
+io::StemOutputInfo stem_output_info(const casefile::StemCaseSpec& stem) {
+  io::StemOutputInfo info;
+  info.name = stem.rod.name;
+  info.segments = stem.rod.segments;
+  info.length = stem.rod.length;
+  info.diameter = stem.rod.section.diameter;
+  info.youngs_modulus = stem.rod.youngs_modulus;
+  info.density = stem.rod.density;
+  return info;
+}
+
+StemSummary stem_summary(const StemChain& s) {
+  StemSummary st;
+  st.name = s.name;
+  st.tip = s.chain->tip();
+  st.tip_displacement = st.tip - s.rest_tip;
+  st.base_reaction = s.chain->base_reaction_force();
+  st.ida_steps = s.chain->stats().steps;
+  st.max_joint_gap = s.chain->max_joint_gap();
+  return st;
+}
+
+void print_stem_summary(std::ostream& out, const StemSummary& st) {
+  out << std::setprecision(6) << "  stem '" << st.name << "': tip (" << st.tip.x() << ", "
+      << st.tip.y() << ", " << st.tip.z() << ") m, displacement (" << st.tip_displacement.x()
+      << ", " << st.tip_displacement.y() << ", " << st.tip_displacement.z()
+      << ") m, base reaction (" << st.base_reaction.x() << ", " << st.base_reaction.y() << ", "
+      << st.base_reaction.z() << ") N, " << st.ida_steps << " IDA steps, max joint gap "
+      << st.max_joint_gap << " m\n";
+}
+
+io::StemFrame stem_frame(const mb::ChainSystem& chain) {
   io::StemFrame f;
   const mb::ChainState s = chain.state();
   f.nodes = mb::centreline_nodes(chain.model(), s);
@@ -159,7 +201,7 @@ io::StemFrame frame_of(const mb::ChainSystem& chain) {
 }
 
 // A state that is not finite is a blow-up even if IDA did not notice.
-std::string non_finite_state(const StemRun& stem, double t) {
+std::string non_finite_state(const StemChain& stem, double t) {
   const mb::ChainState s = stem.chain->state();
   for (std::size_t i = 0; i < s.position.size(); ++i) {
     if (!s.position[i].allFinite() || !s.velocity[i].allFinite() ||
@@ -173,22 +215,6 @@ std::string non_finite_state(const StemRun& stem, double t) {
   return {};
 }
 
-void print_progress(std::ostream& out, double t, double end, double wall) {
-  const double eta = t > 0.0 ? wall * (end - t) / t : 0.0;
-  out << std::fixed << std::setprecision(4) << "  t = " << t << " / " << end << " s   wall "
-      << std::setprecision(1) << wall << " s   ETA " << eta << " s\n"
-      << std::defaultfloat << std::flush;
-}
-
-void print_relaxation(std::ostream& out, double t, double motion, double tolerance, double wall) {
-  out << std::fixed << std::setprecision(4) << "  t = " << t << " s   motion " << std::scientific
-      << std::setprecision(2) << motion << " (converged below " << tolerance << ")   wall "
-      << std::fixed << std::setprecision(1) << wall << " s\n"
-      << std::defaultfloat << std::flush;
-}
-
-}  // namespace
-
 RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
   const auto wall_start = Clock::now();
   auto wall = [&] { return std::chrono::duration<double>(Clock::now() - wall_start).count(); };
@@ -196,27 +222,20 @@ RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
   const bool is_static = spec.run.mode == casefile::RunSpec::Mode::Static;
 
   RunSummary summary;
-  std::vector<StemRun> stems;
+  std::vector<StemChain> stems;
   std::vector<io::StemOutputInfo> infos;
   const std::shared_ptr<const hydro::FlowField> flow =
       spec.hydrodynamics ? make_flow(spec) : nullptr;
   for (const casefile::StemCaseSpec& stem : spec.stems) {
-    stems.push_back(build_stem(spec, stem, flow));
-    io::StemOutputInfo info;
-    info.name = stem.rod.name;
-    info.segments = stem.rod.segments;
-    info.length = stem.rod.length;
-    info.diameter = stem.rod.section.diameter;
-    info.youngs_modulus = stem.rod.youngs_modulus;
-    info.density = stem.rod.density;
-    infos.push_back(info);
+    stems.push_back(build_stem_chain(spec, stem, flow));
+    infos.push_back(stem_output_info(stem));
   }
 
   io::RunOutput output(options.output_dir, spec.name, infos);
   auto write = [&](double t) {
     std::vector<io::StemFrame> frames;
-    for (const StemRun& s : stems)
-      frames.push_back(frame_of(*s.chain));
+    for (const StemChain& s : stems)
+      frames.push_back(stem_frame(*s.chain));
     output.write_frame(t, frames);
     ++summary.frames;
   };
@@ -234,10 +253,10 @@ RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
     while (t < spec.run.end_time * (1.0 - 1e-12)) {
       ++step;
       const double next = std::min(spec.run.end_time, step * spec.run.output_interval);
-      for (StemRun& s : stems)
+      for (StemChain& s : stems)
         s.chain->advance_to(next);
       t = next;
-      for (const StemRun& s : stems) {
+      for (const StemChain& s : stems) {
         const std::string bad = non_finite_state(s, t);
         if (!bad.empty())
           throw mb::IntegrationError(bad, t, 0);
@@ -248,7 +267,7 @@ RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
         last_print = wall();
       if (is_static) {
         double worst = 0.0;
-        for (const StemRun& s : stems)
+        for (const StemChain& s : stems)
           worst = std::max(worst, s.chain->motion_measure());
         if (print)
           print_relaxation(*log, t, worst, spec.run.static_tolerance, wall());
@@ -262,7 +281,7 @@ RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
     }
     if (is_static && !summary.static_converged) {
       double worst = 0.0;
-      for (const StemRun& s : stems)
+      for (const StemChain& s : stems)
         worst = std::max(worst, s.chain->motion_measure());
       std::ostringstream m;
       m << "static run did not reach equilibrium by end_time = " << spec.run.end_time
@@ -280,16 +299,8 @@ RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
   }
 
   summary.end_time = t;
-  for (const StemRun& s : stems) {
-    StemSummary st;
-    st.name = s.name;
-    st.tip = s.chain->tip();
-    st.tip_displacement = st.tip - s.rest_tip;
-    st.base_reaction = s.chain->base_reaction_force();
-    st.ida_steps = s.chain->stats().steps;
-    st.max_joint_gap = s.chain->max_joint_gap();
-    summary.stems.push_back(st);
-  }
+  for (const StemChain& s : stems)
+    summary.stems.push_back(stem_summary(s));
   output.set_status(summary.status == RunStatus::Completed ? "completed"
                                                            : "failed: " + summary.diagnosis);
   output.close();
@@ -305,14 +316,8 @@ RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
            << " s): " << summary.diagnosis << "\n"
            << "kelp: the output up to t = " << t << " s is complete and readable.\n";
     }
-    for (const StemSummary& st : summary.stems) {
-      *log << std::setprecision(6) << "  stem '" << st.name << "': tip (" << st.tip.x() << ", "
-           << st.tip.y() << ", " << st.tip.z() << ") m, displacement (" << st.tip_displacement.x()
-           << ", " << st.tip_displacement.y() << ", " << st.tip_displacement.z()
-           << ") m, base reaction (" << st.base_reaction.x() << ", " << st.base_reaction.y() << ", "
-           << st.base_reaction.z() << ") N, " << st.ida_steps << " IDA steps, max joint gap "
-           << st.max_joint_gap << " m\n";
-    }
+    for (const StemSummary& st : summary.stems)
+      print_stem_summary(*log, st);
     *log << "kelp: results in " << options.output_dir
          << "/ (results.h5, results.xmf, <stem>_tip.csv)\n";
   }

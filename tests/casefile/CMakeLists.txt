@@ -5,8 +5,11 @@ add_executable(test_casefile
   test_overrides.cpp
   test_reference.cpp
   test_hydrodynamics.cpp
+  test_fluid.cpp
+  test_coupled_stem.cpp
+  test_wavemaker_xml.cpp
 )
-target_link_libraries(test_casefile PRIVATE kelp_casefile kelp_warnings GTest::gtest_main)
+target_link_libraries(test_casefile PRIVATE kelp_casefile kelp_coupling kelp_warnings GTest::gtest_main)
 target_compile_definitions(test_casefile PRIVATE
   KELP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   KELP_XML_ERRORS_DIR="${KELP_TEST_DATA}/xml_errors")

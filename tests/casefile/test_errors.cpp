@@ -44,7 +44,10 @@ const std::vector<ErrorCase>& corpus() {
        5,
        {"<kelp name=\"bad\">: unknown element <stme>; did you mean <stem>?",
         "allowed in <kelp>: gravity, buoyancy, solver, run, stem"}},
-      {"unknown_sph.xml", 5, {"<kelp name=\"bad\">: unknown element <sph>", "multibody-only"}},
+      {"unknown_sph.xml",
+       5,
+       {"<kelp name=\"bad\">: unknown element <sph>",
+        "note: an SPH fluid scene is described by <fluid>"}},
       {"unknown_attribute.xml",
        6,
        {"<stem name=\"s1\">: unknown attribute 'segmnets'; did you mean 'segments'?",
@@ -119,7 +122,8 @@ const std::vector<ErrorCase>& corpus() {
        {"<kelp name=\"bad\">: missing required element <run> (required, exactly once)"}},
       {"no_stem.xml",
        3,
-       {"<kelp name=\"bad\">: missing required element <stem> (required, one or more)"}},
+       {"<kelp name=\"bad\">: missing required element; allowed: at least one of <stem>, <fluid> "
+        "inside <kelp> (the scene)"}},
       {"output_interval_too_long.xml",
        4,
        {"<run>: attribute 'output_interval' = '2' is not at most 'end_time' = '1'",
@@ -268,12 +272,20 @@ TEST(CasefileErrors, UnknownElementInsideStemAndMisplacedElement) {
       << msg;
 }
 
-TEST(CasefileErrors, FluidElementsGetMultibodyHint) {
-  for (const char* tag : {"fluid", "wavemaker", "sph"}) {
-    const std::string msg = string_error(with("<run", std::string("<") + tag + "/>\n  <run"));
-    EXPECT_NE(msg.find(std::string("unknown element <") + tag + ">"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("kelp today runs multibody-only scenes"), std::string::npos) << msg;
-  }
+TEST(CasefileErrors, SphWordsPointToTheFluidElement) {
+  const std::string sph = string_error(with("<run", "<sph/>\n  <run"));
+  EXPECT_NE(sph.find("unknown element <sph>"), std::string::npos) << sph;
+  EXPECT_NE(sph.find("an SPH fluid scene is described by <fluid>"), std::string::npos) << sph;
+  // <wavemaker> exists, under <fluid>.
+  const std::string wm = string_error(with("<run", "<wavemaker/>\n  <run"));
+  EXPECT_NE(wm.find("element <wavemaker> is not allowed in <kelp>; it belongs in <fluid>"),
+            std::string::npos)
+      << wm;
+  // <fluid> exists: an empty one names its first missing attribute.
+  const std::string msg = string_error(with("<run", "<fluid/>\n  <run"));
+  EXPECT_NE(msg.find("inline.xml:2: <fluid>: missing required attribute 'dimension'"),
+            std::string::npos)
+      << msg;
 }
 
 TEST(CasefileErrors, CaseOfNamesMatters) {

@@ -2,6 +2,8 @@
 # added-mass DAE rows, static reconfiguration and the Morison cases). Sized for < 60 s.
 add_executable(test_hydro
   test_wave_theory.cpp
+  test_wavemaker.cpp
+  test_wave_analysis.cpp
   test_flow_field.cpp
   test_morison.cpp
   test_cases.cpp

@@ -11,11 +11,12 @@
 namespace kelp::sph {
 namespace {
 
-ParticleSet<2> run_dam(int threads, TimeScheme scheme, int steps) {
+ParticleSet<2> run_dam(int threads, TimeScheme scheme, int steps, bool deterministic) {
   const int before = omp_get_max_threads();
   omp_set_num_threads(threads);
   FluidOptions<2> opt;
   opt.scheme = scheme;
+  opt.deterministic = deterministic;
   auto sim = test::dam_break(0.1, 0.005, opt);
   for (int k = 0; k < steps; ++k)
     sim.step();
@@ -23,18 +24,44 @@ ParticleSet<2> run_dam(int threads, TimeScheme scheme, int steps) {
   return sim.particles();
 }
 
-TEST(SphSchemes, ResultsIndependentOfThreadCount) {
+// Largest position and density differences between two runs of the same particles.
+std::pair<Real, Real> max_difference(const ParticleSet<2>& a, const ParticleSet<2>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  Real dx = 0, drho = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::size_t j = b.slot_of(a.id[i]);
+    EXPECT_LT(j, b.size());
+    dx = std::max(dx, (a.pos[i] - b.pos[j]).norm());
+    drho = std::max(drho, std::abs(a.rho[i] - b.rho[j]));
+  }
+  return {dx, drho};
+}
+
+TEST(SphSchemes, DeterministicModeIsBitwiseIndependentOfThreadCount) {
   for (TimeScheme s : {TimeScheme::Symplectic, TimeScheme::Verlet}) {
-    const auto a = run_dam(1, s, 60);
-    const auto b = run_dam(2, s, 60);
+    const auto a = run_dam(1, s, 60, true);
+    const auto b = run_dam(2, s, 60, true);
     ASSERT_EQ(a.size(), b.size());
-    Real diff = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
+    for (std::size_t i = 0; i < a.size(); ++i)
       ASSERT_EQ(a.id[i], b.id[i]);
-      diff = std::max(diff, (a.pos[i] - b.pos[i]).norm());
-      diff = std::max(diff, std::abs(a.rho[i] - b.rho[i]));
-    }
-    EXPECT_EQ(diff, 0.0) << to_string(s);  // fixed summation order: bitwise equal
+    const auto [dx, drho] = max_difference(a, b);
+    EXPECT_EQ(dx, 0.0) << to_string(s);  // fixed summation order: bitwise equal
+    EXPECT_EQ(drho, 0.0) << to_string(s);
+  }
+}
+
+// The default (pair-once) pass sums per thread: 1 and 2 threads agree to round-off. Over 60
+// steps of a dam break, round-off differences (~1e-16 relative per evaluation) stay far below
+// 1e-10 dp in position and 1e-9 rho0 in density.
+TEST(SphSchemes, DefaultModeAgreesAcrossThreadCountsToRoundOff) {
+  for (TimeScheme s : {TimeScheme::Symplectic, TimeScheme::Verlet}) {
+    const auto a = run_dam(1, s, 60, false);
+    const auto b = run_dam(2, s, 60, false);
+    const auto [dx, drho] = max_difference(a, b);
+    std::printf("%s: 1 vs 2 threads after 60 steps: max|dx| = %.3g m, max|drho| = %.3g kg/m^3\n",
+                to_string(s), dx, drho);
+    EXPECT_LT(dx, 1e-10 * 0.005) << to_string(s);
+    EXPECT_LT(drho, 1e-9 * 1000.0) << to_string(s);
   }
 }
 

@@ -1,0 +1,9 @@
+# coupling/: kelp_coupling, two-way coupling of SPH fluid and flexible stems (docs/COUPLING.md).
+add_library(kelp_coupling
+  stem_particles.cpp
+  stem_driver.cpp
+  stem_tank.cpp
+  added_mass.cpp
+)
+target_include_directories(kelp_coupling PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(kelp_coupling PUBLIC kelp_sph kelp_multibody PRIVATE kelp_warnings)

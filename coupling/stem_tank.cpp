@@ -1,0 +1,113 @@
+// The coupled still-water tank with one clamped stem.
+#include "coupling/stem_tank.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "multibody/reference_stem.hpp"
+#include "sph/geometry.hpp"
+
+namespace kelp::coupling {
+
+namespace {
+constexpr double kCoupledRtol = 1e-4;  // [-] IDA relative tolerance of a coupled stem
+}  // namespace
+
+StemTankSpec reference_stem_tank(double dp, int segments) {
+  StemTankSpec spec;
+  spec.rod = mb::reference_stem::rod(segments);
+  spec.particles.dp = dp;
+  spec.particles.envelope_diameter = envelope_diameter(spec.rod.section.diameter, dp);
+  // rtol 1e-4 (positions to ~1e-5 m, far below dp): the fluid's wrench changes every step,
+  // and at 1e-6 IDA's Newton fails on ~1.6 of every advance's steps (bench/RESULTS.md).
+  spec.chain.integrator.rtol = kCoupledRtol;
+  spec.chain.atol_position = 1e-9;
+  return spec;
+}
+
+StemTank make_stem_tank(StemTankSpec spec) {
+  const double dp = spec.particles.dp;
+  const double half_cells = spec.width / (2.0 * dp);
+  if (!(dp > 0.0) || std::abs(half_cells - std::round(half_cells)) > 1e-6) {
+    throw std::invalid_argument("stem tank: width = " + std::to_string(spec.width) +
+                                " m must be a multiple of 2 dp = " + std::to_string(2 * dp) +
+                                " m (the stem stands on a lattice corner at the centre)");
+  }
+  if (!(spec.depth > spec.rod.length)) {
+    throw std::invalid_argument("stem tank: depth = " + std::to_string(spec.depth) +
+                                " m must exceed the stem length " +
+                                std::to_string(spec.rod.length) + " m (a submerged stem)");
+  }
+  spec.fluid.dp = dp;
+  spec.fluid.h_swl = spec.depth;
+  const double g = -spec.fluid.gravity.z();
+  spec.rod.base = Eigen::Vector3d::Zero();
+  spec.rod.direction = Eigen::Vector3d::UnitZ();
+
+  StemTank tank;
+  tank.g = g;
+  const mb::ChainModel model = mb::discretise(spec.rod);
+  mb::ChainState rest = mb::rest_state(model);
+  if (spec.initial_tip_speed != 0.0)
+    mb::set_first_mode_velocity(model, spec.initial_tip_speed, Eigen::Vector3d::UnitX(), rest);
+  const StemGeometry geometry = make_stem_geometry(model, spec.particles);
+
+  using sph::Vec;
+  const double w = 0.5 * spec.width;
+  sph::ParticleSet<3> p;
+  sph::add_box<3>(p, sph::ParticleKind::Fluid, {Vec<3>(-w, -w, 0.0), Vec<3>(w, w, spec.depth)}, dp,
+                  spec.fluid.rho0);
+  sph::add_tank<3>(p, {Vec<3>(-w, -w, 0.0), Vec<3>(w, w, spec.depth + 4 * dp)}, dp, spec.fluid.rho0,
+                   spec.wall_layers);
+  if (spec.moving_walls) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] == sph::ParticleKind::FixedBoundary) {
+        p.kind[i] = sph::ParticleKind::MovingBoundary;
+        p.group[i] = spec.wall_group;
+      }
+    }
+  }
+  tank.fluid_removed = remove_fluid_inside(p, geometry, model, rest, spec.clearance);
+  const std::int64_t first =
+      add_stem_particles(p, geometry, rest, spec.stem_group, spec.fluid.rho0);
+
+  const sph::FluidModel<3> fm = sph::make_fluid_model(spec.fluid);
+  for (auto kind : {sph::ParticleKind::Fluid, sph::ParticleKind::FixedBoundary,
+                    sph::ParticleKind::MovingBoundary}) {
+    sph::set_hydrostatic_density<3>(p, kind, spec.depth, spec.fluid.rho0, spec.fluid.gamma, fm.c0,
+                                    g);
+  }
+  sph::Domain<3> dom;
+  const double pad = (spec.wall_layers + 1) * dp;
+  dom.lo = Vec<3>(-w - pad, -w - pad, -pad);
+  dom.hi = Vec<3>(w + pad, w + pad, 1.5 * spec.depth + pad);
+
+  tank.chain = std::make_shared<mb::ChainSystem>(model, spec.chain);
+  tank.chain->add_load(std::make_shared<mb::GravityLoad>(spec.fluid.gravity));
+  std::shared_ptr<ArtificialAddedMass> added;
+  if (spec.added_mass_coefficient > 0.0) {
+    std::vector<double> m(model.size());
+    for (int j = 0; j < model.size(); ++j) {
+      m[j] = spec.added_mass_coefficient * spec.fluid.rho0 * geometry.section_area() *
+             model.segments[j].length;
+    }
+    added = std::make_shared<ArtificialAddedMass>(m);
+    tank.chain->add_load(added);
+  }
+  tank.chain->start(rest, 0.0);
+  tank.driver = std::make_shared<StemDriver>(tank.chain, geometry, first, spec.stem_group,
+                                             spec.fluid.scheme, spec.stages);
+  tank.driver->set_added_mass(added, spec.added_mass_filter_time);
+  tank.sim = std::make_unique<sph::Simulation<3>>(std::move(p), spec.fluid, dom);
+  if (spec.moving_walls) {
+    sph::ImposedMotion<3> still;
+    still.displacement = [](sph::Real) { return Vec<3>::Zero().eval(); };
+    still.velocity = [](sph::Real) { return Vec<3>::Zero().eval(); };
+    tank.sim->set_motion(spec.wall_group, still);
+  }
+  tank.sim->add_driver(tank.driver);
+  return tank;
+}
+
+}  // namespace kelp::coupling

@@ -1,0 +1,719 @@
+// Scene building: FluidSceneSpec -> particles on the global lattice (plus cylinder rings),
+// options, domain and gauges, with the checks that name the element and line of a problem.
+#include "sph/scene.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <unordered_map>
+
+#include <Eigen/Geometry>
+
+#include "sph/geometry.hpp"
+#include "sph/mdbc.hpp"
+#include "sph/wave_flume.hpp"
+
+namespace kelp::sph {
+
+namespace {
+
+constexpr Real kPi = 3.14159265358979323846;
+constexpr Real kLatticeSlack = 1e-6;  // relative tolerance of "a whole number of dp"
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+template <int D>
+std::string point_text(const Vec<D>& x) {
+  const Eigen::Vector3d w = to_world<D>(x);
+  return "(" + num(w.x()) + ", " + num(w.y()) + ", " + num(w.z()) + ") m";
+}
+
+std::string vec_text(const Eigen::Vector3d& v) {
+  return "\"" + num(v.x()) + " " + num(v.y()) + " " + num(v.z()) + "\"";
+}
+
+const char* axis_name(int dimension, int axis) {
+  if (dimension == 2)
+    return axis == 0 ? "x" : "z";
+  return axis == 0 ? "x" : (axis == 1 ? "y" : "z");
+}
+
+std::string tag(const std::string& element, const std::string& name) {
+  return "<" + element + (name.empty() ? "" : " name=\"" + name + "\"") + ">";
+}
+
+// One particle before the scene is assembled; `part` indexes Scene::parts.
+template <int D>
+struct Staged {
+  ParticleKind kind;
+  Vec<D> pos;
+  Vec<D> vel;
+  std::size_t part;
+};
+
+template <int D>
+class Builder {
+ public:
+  explicit Builder(const FluidSceneSpec& spec) : spec_(spec) {}
+
+  Scene<D> build();
+
+ private:
+  [[noreturn]] void fail(int line, const std::string& element_tag, const std::string& msg) const {
+    std::string where = spec_.file;
+    if (line > 0)
+      where += ":" + std::to_string(line);
+    throw SceneError(where + ": " + element_tag + ": " + msg);
+  }
+
+  void make_domain();
+  void check_box(const ScenePart& part, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
+  std::size_t add_part(const std::string& element, const std::string& name, int line,
+                       ParticleKind kind);
+  void stage(const ParticleSet<D>& p, std::size_t part, const Vec<D>& velocity);
+  void add_cylinder(const BoundaryCylinderSpec& c);
+  void check_inside_domain() const;
+  void check_overlaps() const;
+  void carve_cylinders();
+  void set_densities(const FluidModel<D>& model);
+  void assign_mdbc_ghosts();
+  void add_paddle(const WavemakerSceneSpec& w);
+  void make_waves(const WavemakerSceneSpec& w, Real g);
+  void add_damping_zones();
+
+  const FluidSceneSpec& spec_;
+  std::optional<std::size_t> paddle_part_;
+  const TankSpec* paddle_tank_ = nullptr;
+  Scene<D> scene_;
+  std::vector<Staged<D>> staged_;
+  std::vector<std::optional<Real>> part_surface_;  // hydrostatic surface of fluid-box parts
+  std::size_t lattice_end_ = 0;                    // staged_[0, lattice_end_) is on the lattice
+};
+
+template <int D>
+std::size_t Builder<D>::add_part(const std::string& element, const std::string& name, int line,
+                                 ParticleKind kind) {
+  ScenePart part;
+  part.element = element;
+  part.name = name;
+  part.line = line;
+  part.kind = kind;
+  scene_.parts.push_back(part);
+  part_surface_.emplace_back();
+  return scene_.parts.size() - 1;
+}
+
+template <int D>
+void Builder<D>::stage(const ParticleSet<D>& p, std::size_t part, const Vec<D>& velocity) {
+  for (std::size_t i = 0; i < p.size(); ++i)
+    staged_.push_back({p.kind[i], p.pos[i], velocity, part});
+}
+
+template <int D>
+void Builder<D>::make_domain() {
+  Domain<D>& dom = scene_.domain;
+  dom.lo = to_solver<D>(spec_.domain_lo);
+  dom.hi = to_solver<D>(spec_.domain_hi);
+  const std::string where = "<domain>";
+  for (int k = 0; k < D; ++k) {
+    if (!(dom.lo[k] < dom.hi[k])) {
+      fail(spec_.domain_line, where,
+           "'lo' = " + vec_text(spec_.domain_lo) +
+               " is not below 'hi' = " + vec_text(spec_.domain_hi) + " on axis " + axis_name(D, k) +
+               "; allowed: lo < hi on every axis");
+    }
+  }
+  if (D == 2 && spec_.periodic_y) {
+    fail(spec_.domain_line, where,
+         "periodic in y is not possible in a 2D scene (the x-z plane); allowed: "
+         "periodic=\"x\" or \"none\"");
+  }
+  dom.periodic[0] = spec_.periodic_x;
+  if (D == 3)
+    dom.periodic[1] = spec_.periodic_y;
+  const Real dp = spec_.dp;
+  for (int k = 0; k < D; ++k) {
+    if (!dom.periodic[k])
+      continue;
+    const Real cells = (dom.hi[k] - dom.lo[k]) / dp;
+    if (std::abs(cells - std::round(cells)) > kLatticeSlack * cells) {
+      fail(spec_.domain_line, where,
+           "the periodic length along " + std::string(axis_name(D, k)) + " is " +
+               num(dom.hi[k] - dom.lo[k]) + " m = " + num(cells) + " dp; allowed: a whole " +
+               "number of dp = " + num(dp) + " m (so that the lattice closes across the seam)");
+    }
+  }
+}
+
+template <int D>
+void Builder<D>::check_box(const ScenePart& part, const Eigen::Vector3d& lo,
+                           const Eigen::Vector3d& hi) {
+  const Vec<D> a = to_solver<D>(lo), b = to_solver<D>(hi);
+  for (int k = 0; k < D; ++k) {
+    if (!(a[k] < b[k])) {
+      fail(part.line, tag(part.element, part.name),
+           "'lo' = " + vec_text(lo) + " is not below 'hi' = " + vec_text(hi) + " on axis " +
+               axis_name(D, k) + "; allowed: lo < hi on every axis");
+    }
+    if (b[k] - a[k] < spec_.dp * (1 - kLatticeSlack)) {
+      fail(part.line, tag(part.element, part.name),
+           "the box is " + num(b[k] - a[k]) + " m thick along " + axis_name(D, k) +
+               ", less than dp = " + num(spec_.dp) +
+               " m: dp is too coarse for it; allowed: at least dp on every axis");
+    }
+  }
+}
+
+template <int D>
+void Builder<D>::add_cylinder(const BoundaryCylinderSpec& c) {
+  const std::size_t part =
+      add_part("boundary_cylinder", c.name, c.line, ParticleKind::FixedBoundary);
+  const std::string where = tag("boundary_cylinder", c.name);
+  const Real dp = spec_.dp;
+  if (c.radius < dp) {
+    fail(c.line, where,
+         "radius " + num(c.radius) + " m is smaller than dp = " + num(dp) +
+             " m: dp is too coarse for the cylinder; allowed: radius >= dp");
+  }
+  Eigen::Vector3d axis = c.axis ? *c.axis : Eigen::Vector3d::UnitZ();
+  if (D == 2) {
+    if (c.axis && std::abs(std::abs(c.axis->normalized().y()) - 1.0) > 1e-9) {
+      fail(c.line, where,
+           "'axis' = " + vec_text(*c.axis) +
+               " is not out of the plane: a 2D scene lies in the x-z plane, where a cylinder is "
+               "the circle of its section; allowed: axis=\"0 1 0\" or no axis");
+    }
+    if (c.length) {
+      fail(c.line, where,
+           "'length' is given in a 2D scene, where a cylinder is a circle in the x-z plane; "
+           "allowed: no length in 2D");
+    }
+  } else if (!c.length) {
+    fail(c.line, where, "missing attribute 'length' [m]; allowed: real >= dp, required in 3D");
+  } else if (*c.length < dp) {
+    fail(c.line, where,
+         "length " + num(*c.length) + " m is smaller than dp = " + num(dp) +
+             " m; allowed: length >= dp");
+  }
+  axis.normalize();
+  const int max_rings = static_cast<int>(std::floor(c.radius / dp + kLatticeSlack));
+  const int rings = c.filled ? max_rings : std::min(c.layers, max_rings);
+  std::vector<Eigen::Vector2d> section;  // in the plane perpendicular to the axis
+  for (int k = 0; k < rings; ++k) {
+    const Real r = c.radius - (k + 0.5) * dp;
+    const int n = std::max(3, static_cast<int>(std::lround(2 * kPi * r / dp)));
+    const Real offset = (k % 2) * 0.5;  // stagger successive rings
+    for (int j = 0; j < n; ++j) {
+      const Real phi = 2 * kPi * (j + offset) / n;
+      section.emplace_back(r * std::cos(phi), r * std::sin(phi));
+    }
+  }
+  if (rings == max_rings && c.radius - (rings - 0.5) * dp >= dp)
+    section.emplace_back(0.0, 0.0);  // the hole inside the innermost ring is >= dp/2 wide
+  const Vec<D> zero = Vec<D>::Zero();
+  if (D == 2) {
+    for (const Eigen::Vector2d& s : section) {
+      const Eigen::Vector3d x = c.base + Eigen::Vector3d(s.x(), 0.0, s.y());
+      staged_.push_back({ParticleKind::FixedBoundary, to_solver<D>(x), zero, part});
+    }
+    return;
+  }
+  Eigen::Index least = 0;  // the world axis least aligned with the cylinder's
+  axis.cwiseAbs().minCoeff(&least);
+  const Eigen::Vector3d e1 = axis.cross(Eigen::Vector3d(Eigen::Vector3d::Unit(least))).normalized();
+  const Eigen::Vector3d e2 = axis.cross(e1);
+  const int slices = std::max(1, static_cast<int>(std::lround(*c.length / dp)));
+  const Real dl = *c.length / slices;
+  for (int s = 0; s < slices; ++s) {
+    const Eigen::Vector3d centre = c.base + (s + 0.5) * dl * axis;
+    for (const Eigen::Vector2d& q : section) {
+      const Eigen::Vector3d x = centre + q.x() * e1 + q.y() * e2;
+      staged_.push_back({ParticleKind::FixedBoundary, to_solver<D>(x), zero, part});
+    }
+  }
+}
+
+// The paddle stands in the tank whose inner x range holds its face, across that tank's inner
+// width, from its bed to the top of its walls (sph/wave_flume.hpp add_piston_paddle).
+template <int D>
+void Builder<D>::add_paddle(const WavemakerSceneSpec& w) {
+  const std::string where = "<wavemaker>";
+  const Real dp = spec_.dp;
+  if (spec_.boundary == BoundaryMethod::Mdbc) {
+    fail(w.line, where,
+         "boundary=\"mdbc\" of the <fluid> (line " + std::to_string(spec_.line) +
+             ") is not available with a <wavemaker> in a case file yet (the moving paddle's ghost "
+             "nodes); allowed: boundary=\"dbc\", or the programmatic make_wave_flume");
+  }
+  for (const TankSpec& t : spec_.tanks) {
+    if (t.lo.x() < w.x && w.x < t.hi.x()) {
+      paddle_tank_ = &t;
+      break;
+    }
+  }
+  if (paddle_tank_ == nullptr) {
+    std::string ranges;
+    for (const TankSpec& t : spec_.tanks)
+      ranges += (ranges.empty() ? "" : ", ") + std::string("(") + num(t.lo.x()) + ", " +
+                num(t.hi.x()) + ") m (line " + std::to_string(t.line) + ")";
+    fail(w.line, where,
+         "attribute 'x' = " + num(w.x) + " m: the paddle face is not inside a <tank>" +
+             (ranges.empty() ? " (the scene has none)" : " (inner x ranges " + ranges + ")") +
+             "; allowed: x strictly inside the inner x range of a <tank>");
+  }
+  if (w.x - w.layers * dp <= paddle_tank_->lo.x()) {
+    fail(w.line, where,
+         "attribute 'x' = " + num(w.x) + " m with layers=\"" + std::to_string(w.layers) +
+             "\": the paddle's back face " + num(w.x - w.layers * dp) +
+             " m is not inside the <tank> at line " + std::to_string(paddle_tank_->line) +
+             " (inner x from " + num(paddle_tank_->lo.x()) +
+             " m); allowed: x - layers dp above the tank's lo x, with room for the stroke");
+  }
+  const std::size_t part = add_part("wavemaker", "", w.line, ParticleKind::MovingBoundary);
+  paddle_part_ = part;
+  LatticeBox<D> span{to_solver<D>(paddle_tank_->lo), to_solver<D>(paddle_tank_->hi)};
+  ParticleSet<D> p;
+  add_piston_paddle<D>(p, w.x, span, w.layers, dp, spec_.rho0, scene_.paddle_group);
+  stage(p, part, Vec<D>::Zero());
+}
+
+// The paddle motion and its checks: the paddle must keep clear of the tank's back wall and of
+// the domain over its whole excursion.
+template <int D>
+void Builder<D>::make_waves(const WavemakerSceneSpec& w, Real g) {
+  const std::string where = "<wavemaker>";
+  if (!(g > 0)) {
+    fail(w.line, where,
+         "a wavemaker needs gravity, and the case has none; allowed: a <gravity> element, e.g. "
+         "acceleration=\"0 0 -9.81\"");
+  }
+  const Real depth = w.depth ? *w.depth : scene_.options.h_swl;
+  const Real dp = spec_.dp;
+  try {
+    if (w.wave == WaveKind::Regular) {
+      auto regular = std::make_shared<hydro::RegularPistonWavemaker>(
+          w.height, w.period, depth, w.order, w.ramp_periods, g, w.x);
+      scene_.paddle_max_excursion = regular->max_excursion();
+      scene_.wave_warnings = regular->warnings();
+      scene_.regular_wave = regular;
+      scene_.paddle_motion = regular;
+    } else {
+      hydro::JonswapSea sea(w.jonswap, depth, g, w.x);
+      auto irregular =
+          std::make_shared<hydro::IrregularPistonWavemaker>(sea, w.ramp_periods * w.jonswap.tp);
+      // Largest |X| over one repeat period 1/df of the record, sampled at Tp/100.
+      const Real repeat = 1.0 / sea.df(), step = w.jonswap.tp / 100.0;
+      Real largest = 0;
+      for (Real t = 0; t < repeat; t += step)
+        largest = std::max(largest, std::abs(irregular->displacement(t)));
+      scene_.paddle_max_excursion = largest;
+      scene_.paddle_motion = irregular;
+    }
+  } catch (const std::invalid_argument& e) {
+    fail(w.line, where, e.what());
+  }
+  scene_.paddle_record_interval = w.record_interval;
+  const Real back = w.x - w.layers * dp - scene_.paddle_max_excursion;
+  if (back < paddle_tank_->lo.x()) {
+    fail(w.line, where,
+         "attribute 'x' = " + num(w.x) + " m: the paddle's back face travels to " + num(back) +
+             " m (x - layers dp - largest excursion " + num(scene_.paddle_max_excursion) +
+             " m), behind the inner wall of the <tank> at line " +
+             std::to_string(paddle_tank_->line) + " at " + num(paddle_tank_->lo.x()) +
+             " m; allowed: x >= " +
+             num(paddle_tank_->lo.x() + w.layers * dp + scene_.paddle_max_excursion) +
+             " m, or a tank lo x further back");
+  }
+  const Real front = w.x + scene_.paddle_max_excursion;
+  if (!scene_.domain.periodic[0] && front > scene_.domain.hi[0]) {
+    fail(w.line, where,
+         "attribute 'x' = " + num(w.x) + " m: the paddle face travels to " + num(front) +
+             " m, outside the <domain> (line " + std::to_string(spec_.domain_line) +
+             "); allowed: a paddle inside the domain over its whole stroke");
+  }
+}
+
+// Damping zones along x, inside the inner x range of a tank (or the domain without tanks).
+template <int D>
+void Builder<D>::add_damping_zones() {
+  for (const DampingZoneSceneSpec& z : spec_.damping_zones) {
+    const std::string where = "<damping_zone>";
+    Real lo = scene_.domain.lo[0], hi = scene_.domain.hi[0];
+    std::string what = "the <domain> (line " + std::to_string(spec_.domain_line) + ")";
+    for (const TankSpec& t : spec_.tanks) {
+      if (t.lo.x() <= std::min(z.start, z.end) + kLatticeSlack * spec_.dp) {
+        lo = t.lo.x();
+        hi = t.hi.x();
+        what = "the <tank> at line " + std::to_string(t.line);
+        break;
+      }
+    }
+    for (const char* attr : {"start", "end"}) {
+      const Real v = std::string(attr) == "start" ? z.start : z.end;
+      if (v < lo - kLatticeSlack * spec_.dp || v > hi + kLatticeSlack * spec_.dp) {
+        fail(z.line, where,
+             "attribute '" + std::string(attr) + "' = " + num(v) + " m lies outside " + what +
+                 ", whose inner x range is [" + num(lo) + ", " + num(hi) +
+                 "] m; allowed: start and end inside it");
+      }
+    }
+    if (z.start == z.end) {
+      fail(z.line, where,
+           "attributes 'start' and 'end' are both " + num(z.start) +
+               " m; allowed: a zone of nonzero length (end > start: damping towards +x)");
+    }
+    DampingZoneSpec d;
+    d.start = z.start;
+    d.end = z.end;
+    d.beta = z.beta;
+    d.axis = 0;
+    scene_.damping_zones.push_back(d);
+  }
+}
+
+template <int D>
+void Builder<D>::check_inside_domain() const {
+  const Domain<D>& dom = scene_.domain;
+  for (const Staged<D>& s : staged_) {
+    for (int k = 0; k < D; ++k) {
+      const Real x = s.pos[k];
+      const bool out =
+          dom.periodic[k] ? (x < dom.lo[k] || x >= dom.hi[k]) : (x < dom.lo[k] || x > dom.hi[k]);
+      if (!out)
+        continue;
+      const ScenePart& part = scene_.parts[s.part];
+      std::string why;
+      if (part.element == "tank")
+        why = " (its walls are 'layers' dp thick, outside lo and hi on the sides and below lo)";
+      fail(part.line, tag(part.element, part.name),
+           "a particle at " + point_text<D>(s.pos) + " lies outside the <domain> (line " +
+               std::to_string(spec_.domain_line) + ") on axis " + axis_name(D, k) + ": " + num(x) +
+               " m not in [" + num(dom.lo[k]) + ", " + num(dom.hi[k]) + "] m" + why +
+               "; allowed: every part inside the domain");
+    }
+  }
+}
+
+template <int D>
+struct LatticeKeyHash {
+  std::size_t operator()(const std::array<long, D>& k) const {
+    std::size_t h = 1469598103934665603ull;
+    for (long v : k)
+      h = (h ^ static_cast<std::size_t>(v)) * 1099511628211ull;
+    return h;
+  }
+};
+
+template <int D>
+void Builder<D>::check_overlaps() const {
+  std::unordered_map<std::array<long, D>, std::size_t, LatticeKeyHash<D>> owner;
+  owner.reserve(lattice_end_);
+  for (std::size_t i = 0; i < lattice_end_; ++i) {
+    std::array<long, D> key{};
+    for (int k = 0; k < D; ++k)
+      key[k] = std::lround(staged_[i].pos[k] / spec_.dp - 0.5);
+    const auto [it, fresh] = owner.emplace(key, i);
+    if (fresh)
+      continue;
+    const ScenePart& first = scene_.parts[staged_[it->second].part];
+    const ScenePart& second = scene_.parts[staged_[i].part];
+    std::string hint = "parts that share no lattice point";
+    if (first.kind == ParticleKind::Fluid || second.kind == ParticleKind::Fluid)
+      hint += " (fluid inside a tank's inner region, not in its walls or in a boundary box)";
+    fail(second.line, tag(second.element, second.name),
+         "overlaps the " + tag(first.element, first.name) + " at line " +
+             std::to_string(first.line) + ": both put a particle at " +
+             point_text<D>(staged_[i].pos) + "; allowed: " + hint);
+  }
+}
+
+template <int D>
+void Builder<D>::carve_cylinders() {
+  const Real dp = spec_.dp;
+  std::vector<Staged<D>> kept;
+  kept.reserve(staged_.size());
+  for (const Staged<D>& s : staged_) {
+    bool inside = false;
+    if (s.kind == ParticleKind::Fluid) {
+      const Eigen::Vector3d x = to_world<D>(s.pos);
+      for (const BoundaryCylinderSpec& c : spec_.cylinders) {
+        const Real reach = c.radius + 0.5 * dp;
+        if (D == 2) {
+          const Eigen::Vector3d d = x - c.base;
+          inside = inside || (d.x() * d.x() + d.z() * d.z() < reach * reach);
+          continue;
+        }
+        const Eigen::Vector3d a = (c.axis ? *c.axis : Eigen::Vector3d::UnitZ()).normalized();
+        const Real t = (x - c.base).dot(a);
+        const Real radial = (x - c.base - t * a).norm();
+        inside = inside || (t > -0.5 * dp && t < *c.length + 0.5 * dp && radial < reach);
+      }
+    }
+    if (!inside)
+      kept.push_back(s);
+  }
+  staged_.swap(kept);
+}
+
+template <int D>
+void Builder<D>::set_densities(const FluidModel<D>& model) {
+  ParticleSet<D>& p = scene_.particles;
+  const Real g = model.opt.gravity.norm();
+  auto hydrostatic = [&](Real surface, Real z) {
+    const Real depth = surface - z;
+    return depth > 0 ? model.eos.density(model.opt.rho0 * g * depth) : model.opt.rho0;
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::optional<Real>& surface = part_surface_[staged_[i].part];
+    if (p.kind[i] == ParticleKind::Fluid && surface)
+      p.rho[i] = hydrostatic(*surface, p.pos[i][D - 1]);
+  }
+  // Boundary particles within 2h of a hydrostatic fluid particle take the hydrostatic density
+  // of that particle's box (the nearest such particle decides), so that DBC walls balance the
+  // water's pressure at t = 0.
+  CellGrid<D> grid(scene_.domain, 2 * model.h, 1);
+  grid.build(p.pos);
+  const Real r2max = 4 * model.h * model.h;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (is_fluid(p.kind[i]))
+      continue;
+    Real best = r2max;
+    std::optional<Real> surface;
+    grid.for_each_candidate(i, p.pos, [&](std::size_t j, const Vec<D>&, Real r2) {
+      if (!is_fluid(p.kind[j]) || r2 >= best)
+        return;
+      const std::optional<Real>& s = part_surface_[staged_[j].part];
+      if (!s)
+        return;
+      best = r2;
+      surface = s;
+    });
+    if (surface)
+      p.rho[i] = hydrostatic(*surface, p.pos[i][D - 1]);
+  }
+}
+
+template <int D>
+Scene<D> Builder<D>::build() {
+  const Real dp = spec_.dp;
+  const std::string fluid_tag = "<fluid>";
+  if (!(dp > 0))
+    fail(spec_.line, fluid_tag, "dp = " + num(dp) + " m; allowed: dp > 0");
+  make_domain();
+  FluidOptions<D>& opt = scene_.options;
+  opt.dp = dp;
+  opt.kernel = spec_.kernel;
+  opt.coefh = spec_.coefh;
+  opt.rho0 = spec_.rho0;
+  opt.gamma = spec_.gamma;
+  opt.coefsound = spec_.coefsound;
+  opt.c0 = spec_.c0;
+  opt.gravity = to_solver<D>(spec_.gravity);
+  opt.diffusion = spec_.diffusion;
+  opt.delta = spec_.delta;
+  opt.viscosity = spec_.viscosity;
+  opt.alpha = spec_.alpha;
+  opt.nu = spec_.nu;
+  opt.scheme = spec_.scheme;
+  opt.verlet_euler_every = spec_.verlet_euler_every;
+  opt.cfl = spec_.cfl;
+  opt.boundary = spec_.boundary;
+  opt.deterministic = spec_.deterministic;
+  opt.neighbour_skin = spec_.neighbour_skin;
+
+  const Vec<D> zero = Vec<D>::Zero();
+  const bool periodic[3] = {scene_.domain.periodic[0], D == 3 && scene_.domain.periodic[D - 2],
+                            false};
+  for (const FluidBoxSpec& b : spec_.fluid_boxes) {
+    const std::size_t part = add_part("fluid_box", b.name, b.line, ParticleKind::Fluid);
+    check_box(scene_.parts[part], b.lo, b.hi);
+    ParticleSet<D> p;
+    add_box<D>(p, ParticleKind::Fluid, {to_solver<D>(b.lo), to_solver<D>(b.hi)}, dp, spec_.rho0);
+    stage(p, part, to_solver<D>(b.velocity));
+    if (b.hydrostatic)
+      part_surface_[part] = b.surface ? *b.surface : b.hi.z();
+  }
+  for (const TankSpec& t : spec_.tanks) {
+    const std::size_t part = add_part("tank", t.name, t.line, ParticleKind::FixedBoundary);
+    check_box(scene_.parts[part], t.lo, t.hi);
+    ParticleSet<D> p;
+    add_tank<D>(p, {to_solver<D>(t.lo), to_solver<D>(t.hi)}, dp, spec_.rho0, t.layers, periodic);
+    stage(p, part, zero);
+  }
+  for (const BoundaryBoxSpec& b : spec_.boundary_boxes) {
+    const std::size_t part = add_part("boundary_box", b.name, b.line, ParticleKind::FixedBoundary);
+    check_box(scene_.parts[part], b.lo, b.hi);
+    ParticleSet<D> p;
+    add_box<D>(p, ParticleKind::FixedBoundary, {to_solver<D>(b.lo), to_solver<D>(b.hi)}, dp,
+               spec_.rho0);
+    stage(p, part, zero);
+  }
+  if (spec_.wavemaker)
+    add_paddle(*spec_.wavemaker);
+  lattice_end_ = staged_.size();
+  for (const BoundaryCylinderSpec& c : spec_.cylinders)
+    add_cylinder(c);
+
+  check_inside_domain();
+  check_overlaps();
+  carve_cylinders();
+
+  // Assemble: ids are the final insertion order (fluid boxes, tanks, boundary boxes,
+  // cylinders, each in file order).
+  const Real mass = spec_.rho0 * std::pow(dp, D);
+  Real z_min = 0, z_max = 0;
+  bool any_fluid = false;
+  for (const Staged<D>& s : staged_) {
+    scene_.particles.add(s.kind, s.pos, s.vel, spec_.rho0, mass,
+                         paddle_part_ && s.part == *paddle_part_ ? scene_.paddle_group : 0);
+    ++scene_.parts[s.part].particles;
+    if (is_fluid(s.kind)) {
+      const Real z = s.pos[D - 1];
+      z_min = any_fluid ? std::min(z_min, z) : z;
+      z_max = any_fluid ? std::max(z_max, z) : z;
+      any_fluid = true;
+    }
+  }
+  if (!any_fluid) {
+    fail(spec_.line, fluid_tag,
+         "the scene has no fluid particles; allowed: at least one <fluid_box> with particles");
+  }
+  opt.h_swl = spec_.h_swl ? *spec_.h_swl : (z_max - z_min + dp);
+  FluidModel<D> model = [&] {
+    try {
+      return make_fluid_model(opt);
+    } catch (const std::invalid_argument& e) {
+      fail(spec_.line, fluid_tag, e.what());
+    }
+  }();
+  set_densities(model);
+  if (spec_.boundary == BoundaryMethod::Mdbc)
+    assign_mdbc_ghosts();
+  if (spec_.wavemaker)
+    make_waves(*spec_.wavemaker, model.opt.gravity.norm());
+  add_damping_zones();
+
+  for (const GaugeSceneSpec& g : spec_.gauges) {
+    GaugeSpec<D> gs;
+    gs.name = g.name;
+    gs.quantity = g.quantity;
+    gs.point = to_solver<D>(g.point);
+    gs.interval = g.interval;
+    for (int k = 0; k < D; ++k) {
+      if (g.quantity == GaugeQuantity::Elevation && k == D - 1)
+        continue;  // the height of an elevation gauge is not used
+      if (gs.point[k] < scene_.domain.lo[k] || gs.point[k] > scene_.domain.hi[k]) {
+        fail(g.line, tag("gauge", g.name),
+             "'point' = " + vec_text(g.point) + " lies outside the <domain> (line " +
+                 std::to_string(spec_.domain_line) + ") on axis " + axis_name(D, k) +
+                 "; allowed: a point inside the domain");
+      }
+    }
+    scene_.gauges.push_back(gs);
+  }
+  return std::move(scene_);
+}
+
+// mDBC ghost offsets of every boundary particle from one solid: the union of the tanks' walls,
+// the boundary boxes and the cylinders. A box or cylinder face that rests on a tank wall (within
+// dp/2 of the tank's inner face) is extended through that wall, so that particles near the
+// contact mirror across the free faces, not into the other solid (sph/mdbc.hpp).
+template <int D>
+void Builder<D>::assign_mdbc_ghosts() {
+  const Real dp = spec_.dp;
+  const Real inf = std::numeric_limits<Real>::infinity();
+  const bool periodic[3] = {scene_.domain.periodic[0], D == 3 && scene_.domain.periodic[D - 2],
+                            false};
+  std::vector<LatticeBox<D>> tanks;
+  std::vector<SolidShape<D>> solids;
+  for (const TankSpec& t : spec_.tanks) {
+    tanks.push_back({to_solver<D>(t.lo), to_solver<D>(t.hi)});
+    solids.push_back(tank_walls<D>(tanks.back(), periodic));
+  }
+  // Extends [lo, hi] along axis k through any tank wall it rests on.
+  auto extend = [&](Real& lo, Real& hi, int k) {
+    for (const LatticeBox<D>& t : tanks) {
+      if (lo <= t.lo[k] + 0.5 * dp)
+        lo = -inf;
+      if (k < D - 1 && !periodic[k] && hi >= t.hi[k] - 0.5 * dp)
+        hi = inf;
+    }
+  };
+  for (const BoundaryBoxSpec& b : spec_.boundary_boxes) {
+    LatticeBox<D> box{to_solver<D>(b.lo), to_solver<D>(b.hi)};
+    for (int k = 0; k < D; ++k)
+      extend(box.lo[k], box.hi[k], k);
+    solids.push_back(solid_box<D>(box));
+  }
+  for (const BoundaryCylinderSpec& c : spec_.cylinders) {
+    const std::string where = tag("boundary_cylinder", c.name);
+    if (D == 2) {
+      solids.push_back(solid_cylinder<D>(to_solver<D>(c.base), 2, c.radius));
+      continue;
+    }
+    const Eigen::Vector3d axis = (c.axis ? *c.axis : Eigen::Vector3d::UnitZ()).normalized();
+    Eigen::Index k = 0;
+    if (std::abs(axis.cwiseAbs().maxCoeff(&k) - 1.0) > 1e-9) {
+      fail(c.line, where,
+           "'axis' = " + vec_text(axis) +
+               " is not along x, y or z: boundary=\"mdbc\" needs the ghost nodes of an "
+               "axis-aligned cylinder; allowed: an axis along x, y or z, or boundary=\"dbc\"");
+    }
+    const int a = static_cast<int>(k);
+    Real lo = static_cast<Real>(c.base[a]), hi = lo + static_cast<Real>(*c.length) * axis[a];
+    if (hi < lo)
+      std::swap(lo, hi);
+    extend(lo, hi, a);
+    solids.push_back(solid_cylinder<D>(to_solver<D>(c.base), a, c.radius, lo, hi));
+  }
+  if (solids.empty()) {
+    fail(spec_.line, "<fluid>",
+         "boundary=\"mdbc\" but the scene has no <tank>, <boundary_box> or "
+         "<boundary_cylinder> to mirror across; allowed: boundary=\"dbc\", or add a wall");
+  }
+  assign_ghost_offsets(scene_.particles, solid_union<D>(std::move(solids)), dp);
+}
+
+}  // namespace
+
+template <int D>
+Vec<D> to_solver(const Eigen::Vector3d& x) {
+  if constexpr (D == 2) {
+    return Vec<2>(x.x(), x.z());
+  } else {
+    return x.cast<Real>();
+  }
+}
+
+template <int D>
+Eigen::Vector3d to_world(const Vec<D>& x) {
+  if constexpr (D == 2) {
+    return Eigen::Vector3d(x[0], 0.0, x[1]);
+  } else {
+    return x.template cast<double>();
+  }
+}
+
+template <int D>
+Scene<D> build_scene(const FluidSceneSpec& spec) {
+  if (spec.dimension != D)
+    throw std::logic_error("build_scene<" + std::to_string(D) + "> called for a " +
+                           std::to_string(spec.dimension) + "D scene");
+  return Builder<D>(spec).build();
+}
+
+template Vec<2> to_solver<2>(const Eigen::Vector3d&);
+template Vec<3> to_solver<3>(const Eigen::Vector3d&);
+template Eigen::Vector3d to_world<2>(const Vec<2>&);
+template Eigen::Vector3d to_world<3>(const Vec<3>&);
+template Scene<2> build_scene<2>(const FluidSceneSpec&);
+template Scene<3> build_scene<3>(const FluidSceneSpec&);
+
+}  // namespace kelp::sph

@@ -1,0 +1,195 @@
+// A fluid scene as plain data (FluidSceneSpec, filled by the case-file parser from <fluid>) and
+// the builder that turns it into particles, options, a domain and gauges for Simulation<D>,
+// with clear errors for geometry outside the domain, overlapping parts and features finer
+// than dp. World vectors are 3D "x y z"; a 2D scene lies in the x-z plane (y = 0), so that the
+// last axis is vertical in both dimensions. Format: docs/FORMAT.md; behaviour: docs/SPH.md.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hydro/wavemaker.hpp"
+#include "sph/damping_zone.hpp"
+#include "sph/gauges.hpp"
+#include "sph/model.hpp"
+#include "sph/neighbour_grid.hpp"
+#include "sph/particles.hpp"
+
+namespace kelp::sph {
+
+// A block of fluid on the lattice, strictly inside [lo, hi].
+struct FluidBoxSpec {
+  std::string name;  // optional; used in messages
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  // [m]
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();                          // [m/s]
+  bool hydrostatic = true;        // initial density rho0 (1 + rho0 |g| (surface - z)/B)^(1/gamma)
+  std::optional<double> surface;  // [m] level of the hydrostatic profile; absent: hi's z
+  int line = 0;
+};
+
+// Open-top tank: `layers` layers of fixed boundary particles under the inner region [lo, hi]
+// and outside its side walls, up to hi's z; no walls on periodic axes.
+struct TankSpec {
+  std::string name;
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  // inner [m]
+  int layers = 3;
+  int line = 0;
+};
+
+// A solid block of fixed boundary particles strictly inside [lo, hi].
+struct BoundaryBoxSpec {
+  std::string name;
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  // [m]
+  int line = 0;
+};
+
+// A cylinder of fixed boundary particles: rings of spacing dp on the radii radius - (k + 1/2) dp
+// (k < layers, or down to the axis when filled), stacked every dp along the axis from base over
+// `length`. In 2D a circle in the x-z plane (axis must be y, length unused). Fluid particles
+// closer than radius + dp/2 to the axis (within the length) are removed: the cylinder displaces
+// the water it stands in.
+struct BoundaryCylinderSpec {
+  std::string name;
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();  // [m] centre of the base
+  std::optional<Eigen::Vector3d> axis;             // absent: z (3D), y (2D)
+  double radius = 0.0;                             // [m]
+  std::optional<double> length;                    // [m]; required in 3D
+  bool filled = false;
+  int layers = 3;
+  int line = 0;
+};
+
+struct GaugeSceneSpec {
+  std::string name;
+  GaugeQuantity quantity = GaugeQuantity::Pressure;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // [m]
+  double interval = 0.0;                            // [s]; 0: every step
+  int line = 0;
+};
+
+// Snapshot output of the fluid (HDF5 + XDMF).
+struct FluidOutputSpec {
+  std::optional<double> interval;  // [s]; absent: the <run> output_interval
+  bool boundary_particles = true;  // false: fluid particles only
+  int line = 0;
+};
+
+// A piston wavemaker (<wavemaker>, docs/WAVES.md): a paddle of `layers` layers of moving
+// boundary particles behind the face x, across the <tank> it stands in (its full inner width
+// and from its bed to the top of its walls), driven by a regular (Biesel 1st order, Madsen
+// 2nd order) or JONSWAP (1st order) motion.
+enum class WaveKind { Regular, Jonswap };
+struct WavemakerSceneSpec {
+  WaveKind wave = WaveKind::Regular;
+  hydro::WaveOrder order = hydro::WaveOrder::Second;
+  double height = 0.0;          // [m] regular
+  double period = 0.0;          // [s] regular
+  std::optional<double> depth;  // [m] absent: h_swl
+  double ramp_periods = 2.0;    // ramp-up time in (peak) periods
+  hydro::JonswapSpec jonswap;   // hs, tp, gamma, seed, components
+  double x = 0.0;               // [m] rest position of the paddle face
+  int layers = 3;
+  double record_interval = 0.01;  // [s] paddle.csv
+  int line = 0;
+};
+
+// A damping zone along x (sph/damping_zone.hpp).
+struct DampingZoneSceneSpec {
+  double start = 0.0, end = 1.0;         // [m]
+  double beta = DampingZoneSpec{}.beta;  // [1/s]
+  int line = 0;
+};
+
+struct FluidSceneSpec {
+  std::string file;  // case file, for messages
+  int line = 0;      // of <fluid>
+  int dimension = 2;
+  // Options (defaults: FluidOptions).
+  double dp = 0.0;
+  Kernel kernel = Kernel::Wendland;
+  double coefh = 1.0;
+  double rho0 = 1000.0;
+  double gamma = 7.0;
+  double coefsound = 20.0;
+  std::optional<double> c0;
+  std::optional<double> h_swl;  // absent: height of the fluid at t = 0 (max z - min z + dp)
+  Viscosity viscosity = Viscosity::Artificial;
+  double alpha = 0.01;
+  double nu = 1.0e-6;
+  DensityDiffusion diffusion = DensityDiffusion::Fourtakas;
+  double delta = 0.1;
+  TimeScheme scheme = TimeScheme::Symplectic;
+  int verlet_euler_every = 40;
+  double cfl = 0.2;
+  BoundaryMethod boundary = BoundaryMethod::Dbc;
+  bool deterministic = false;                         // FluidOptions::deterministic
+  double neighbour_skin = 0.1;                        // FluidOptions::neighbour_skin
+  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // [m/s^2] from the case's <gravity>
+  // Domain.
+  Eigen::Vector3d domain_lo = Eigen::Vector3d::Zero(), domain_hi = Eigen::Vector3d::Zero();
+  bool periodic_x = false, periodic_y = false;
+  int domain_line = 0;
+  // Parts, in file order within each kind.
+  std::vector<FluidBoxSpec> fluid_boxes;
+  std::vector<TankSpec> tanks;
+  std::vector<BoundaryBoxSpec> boundary_boxes;
+  std::vector<BoundaryCylinderSpec> cylinders;
+  std::vector<GaugeSceneSpec> gauges;
+  FluidOutputSpec output;
+  std::optional<WavemakerSceneSpec> wavemaker;
+  std::vector<DampingZoneSceneSpec> damping_zones;
+};
+
+// A scene-building error: "FILE:LINE: <element>: what; allowed: ...".
+class SceneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// What one element of the scene contributed.
+struct ScenePart {
+  std::string element;  // "fluid_box", "tank", ...
+  std::string name;
+  int line = 0;
+  ParticleKind kind = ParticleKind::Fluid;
+  std::size_t particles = 0;  // after carving (fluid boxes)
+};
+
+template <int D>
+struct Scene {
+  ParticleSet<D> particles;
+  FluidOptions<D> options;
+  Domain<D> domain;
+  std::vector<GaugeSpec<D>> gauges;
+  std::vector<ScenePart> parts;
+  // Wave flume parts (empty without <wavemaker> / <damping_zone>).
+  std::shared_ptr<const hydro::PaddleMotion> paddle_motion;
+  std::shared_ptr<const hydro::RegularPistonWavemaker> regular_wave;  // when wave="regular"
+  int paddle_group = 1;
+  double paddle_record_interval = 0.01;  // [s]
+  double paddle_max_excursion = 0.0;     // [m] largest |X(t)|
+  std::vector<std::string> wave_warnings;
+  std::vector<DampingZoneSpec> damping_zones;
+};
+
+// World (x, y, z) -> solver coordinates: 3D unchanged, 2D (x, z).
+template <int D>
+Vec<D> to_solver(const Eigen::Vector3d& x);
+// Solver coordinates -> world: 2D (x, 0, z).
+template <int D>
+Eigen::Vector3d to_world(const Vec<D>& x);
+
+// Builds the scene: particles of every part on the global lattice (fluid boxes, tanks,
+// boundary boxes, cylinders), hydrostatic initial density of hydrostatic fluid boxes and of the
+// boundary particles within 2h of them, the automatic h_swl, the domain and the gauges.
+// Throws SceneError (element, line, values, what is allowed).
+template <int D>
+Scene<D> build_scene(const FluidSceneSpec& spec);
+
+}  // namespace kelp::sph

@@ -1,0 +1,139 @@
+// A <stem> in a 3D <fluid> case is coupled to the fluid: <coupling> maps onto
+// StemCouplingSpec with the coupling library's defaults, and what the coupling cannot do is
+// refused with a message naming the file, line, element and attribute: <buoyancy> or
+// <hydrodynamics> in a fluid case, a stem in a 2D fluid, an envelope smaller than the stem.
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "case_text.hpp"
+#include "casefile/parser.hpp"
+#include "coupling/stem_particles.hpp"
+#include "coupling/stem_tank.hpp"
+
+namespace kc = kelp::casefile;
+
+namespace {
+
+// Line numbers below refer to this text (line 1 is "<kelp ...>").
+const char* kCoupled = R"(<kelp name="tank">
+  <gravity acceleration="0 0 -9.81"/>
+  <run mode="dynamic" end_time="0.1" output_interval="0.01"/>
+  <stem name="s1" length="0.25" diameter="0.01" youngs_modulus="0.82e6" poisson_ratio="0.5"
+        density="290" segments="10" base="0 0 0" direction="0 0 1">
+    <coupling envelope="0.02"/>
+  </stem>
+  <fluid dimension="3" dp="0.01">
+    <domain lo="-0.08 -0.08 -0.04" hi="0.08 0.08 0.56"/>
+    <fluid_box name="water" lo="-0.04 -0.04 0" hi="0.04 0.04 0.35" hydrostatic="true"/>
+    <tank lo="-0.04 -0.04 0" hi="0.04 0.04 0.39"/>
+  </fluid>
+</kelp>
+)";
+
+using kc::test::expect_has;
+
+std::string with(const std::string& from, const std::string& to) {
+  return kc::test::replaced(kCoupled, from, to);
+}
+
+std::string error_of(const std::string& xml) {
+  return kc::test::error_of(xml, "tank.xml");
+}
+
+TEST(CasefileCoupledStem, CouplingMapsOntoTheSpecWithTheLibraryDefaults) {
+  const kc::CaseSpec spec = kc::parse_case_string(kCoupled, "tank.xml");
+  ASSERT_TRUE(spec.fluid.has_value());
+  ASSERT_EQ(spec.stems.size(), 1u);
+  const kc::StemCouplingSpec& c = spec.stems[0].coupling;
+  ASSERT_TRUE(c.envelope.has_value());
+  EXPECT_EQ(*c.envelope, 0.02);
+  EXPECT_EQ(c.line, 6);
+  const kelp::coupling::StemParticleOptions particle_defaults;
+  EXPECT_EQ(c.lattice == kc::StemCouplingSpec::Lattice::Cartesian,
+            particle_defaults.lattice == kelp::coupling::StemLattice::Cartesian);
+  EXPECT_EQ(c.fill == kc::StemCouplingSpec::Fill::Filled,
+            particle_defaults.fill == kelp::coupling::StemFill::Solid);
+  EXPECT_EQ(c.shell_rings, particle_defaults.shell_rings);
+  const kelp::coupling::StemTankSpec tank_defaults;
+  EXPECT_EQ(c.added_mass, tank_defaults.added_mass_coefficient);
+  EXPECT_EQ(c.filter_time, tank_defaults.added_mass_filter_time);
+  EXPECT_EQ(c.stages == kc::StemCouplingSpec::Stages::CorrectorOnly,
+            tank_defaults.stages == kelp::coupling::StageCoupling::CorrectorOnly);
+
+  // Every word and --set reach the element; absent <coupling>: no envelope (the stem's D).
+  const kc::CaseSpec set =
+      kc::parse_case_string(kCoupled, "tank.xml",
+                            {"stem.coupling.lattice=cylindrical", "stem.coupling.fill=shell",
+                             "stem.coupling.shell_rings=2", "stem.coupling.stages=each_stage",
+                             "stem.coupling.added_mass=0", "stem.coupling.filter_time=0.002"});
+  const kc::StemCouplingSpec& s = set.stems[0].coupling;
+  EXPECT_EQ(s.lattice, kc::StemCouplingSpec::Lattice::Cylindrical);
+  EXPECT_EQ(s.fill, kc::StemCouplingSpec::Fill::Shell);
+  EXPECT_EQ(s.shell_rings, 2);
+  EXPECT_EQ(s.stages, kc::StemCouplingSpec::Stages::EachStage);
+  EXPECT_EQ(s.added_mass, 0.0);
+  EXPECT_EQ(s.filter_time, 0.002);
+  const kc::CaseSpec bare =
+      kc::parse_case_string(with("    <coupling envelope=\"0.02\"/>\n", ""), "tank.xml");
+  EXPECT_FALSE(bare.stems[0].coupling.envelope.has_value());
+  EXPECT_EQ(bare.stems[0].coupling.line, 0);
+}
+
+TEST(CasefileCoupledStem, BuoyancyInAFluidCaseIsRefused) {
+  const std::string msg =
+      error_of(with("  <run mode", "  <buoyancy fluid_density=\"1000\"/>\n  <run mode"));
+  expect_has(msg, "tank.xml:3:");  // the <buoyancy> line
+  expect_has(msg, "<fluid>");
+  expect_has(msg, "element <buoyancy> at line 3 may not be given together with <fluid>");
+  expect_has(msg, "buoyancy from the fluid pressure");
+}
+
+TEST(CasefileCoupledStem, HydrodynamicsInAFluidCaseIsRefused) {
+  const std::string msg =
+      error_of(with("  <run mode",
+                    "  <hydrodynamics model=\"morison\">\n    <current depth=\"0.35\" "
+                    "speed=\"0.1\"/>\n  </hydrodynamics>\n  <run mode"));
+  expect_has(msg, "tank.xml:3:");
+  expect_has(msg, "element <hydrodynamics> at line 3 may not be given together with <fluid>");
+  expect_has(msg, "hydrodynamic forces from the fluid");
+}
+
+TEST(CasefileCoupledStem, StemInA2DFluidIsRefused) {
+  const std::string xml = error_of(with("<fluid dimension=\"3\"", "<fluid dimension=\"2\""));
+  // The stem is refused before the plane check of the fluid's vectors could matter.
+  expect_has(xml, "tank.xml:4: <stem name=\"s1\">:");
+  expect_has(xml, "<fluid> at line 8, attribute 'dimension' = '2'");
+  expect_has(xml, "coupling is 3D only");
+  expect_has(xml, "allowed: <fluid dimension=\"3\">");
+}
+
+TEST(CasefileCoupledStem, EnvelopeSmallerThanTheStemIsRefused) {
+  const std::string msg = error_of(with("envelope=\"0.02\"", "envelope=\"0.005\""));
+  expect_has(msg, "tank.xml:6: <coupling> in <stem>:");
+  expect_has(msg, "attribute 'envelope' = '0.005' m is smaller than the stem's diameter 0.01 m");
+  expect_has(msg, "allowed: envelope >= diameter");
+  // Equal is allowed (no envelope beyond the stem).
+  EXPECT_EQ(error_of(with("envelope=\"0.02\"", "envelope=\"0.01\"")), "(no error)");
+}
+
+TEST(CasefileCoupledStem, CouplingWithoutAFluidIsRefused) {
+  std::string xml = kCoupled;
+  const std::size_t from = xml.find("  <fluid");
+  const std::size_t to = xml.find("</fluid>\n") + 9;
+  xml.erase(from, to - from);
+  const std::string msg = error_of(xml);
+  expect_has(msg, "tank.xml:6: <coupling> in <stem>:");
+  expect_has(msg, "coupled only to a <fluid> scene");
+}
+
+TEST(CasefileCoupledStem, ShellRingsOnlyWithAShell) {
+  const std::string msg =
+      error_of(with("envelope=\"0.02\"", "envelope=\"0.02\" shell_rings=\"2\""));
+  expect_has(msg, "tank.xml:6:");
+  expect_has(msg, "shell_rings");
+  expect_has(msg, "fill");
+}
+
+}  // namespace

@@ -1,0 +1,234 @@
+// The wave flume in the case file (<wavemaker>, <damping_zone>): a valid flume maps onto the
+// scene spec and builds the same particles as the programmatic make_wave_flume; bad flumes fail
+// with messages that name the file, the line, the element, the attribute and what is allowed;
+// waves beyond the theory's validity give warnings, not errors.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "case_text.hpp"
+#include "casefile/parser.hpp"
+#include "hydro/wavemaker.hpp"
+#include "sph/scene.hpp"
+#include "sph/wave_flume.hpp"
+
+namespace kc = kelp::casefile;
+namespace ks = kelp::sph;
+namespace kh = kelp::hydro;
+
+namespace {
+
+// A short flume for the reference wave (H 0.09 m, T 1.4 s, h 0.35 m) at dp = 0.025 m, laid out
+// as make_wave_flume lays it (tank 0.175 m behind the paddle, freeboard 0.2 m). Line numbers
+// below refer to this text (line 1 is "<kelp ...>").
+const char* kFlume = R"(<kelp name="flume">
+  <gravity acceleration="0 0 -9.81"/>
+  <run mode="dynamic" end_time="0.5" output_interval="0.05"/>
+  <fluid dimension="2" dp="0.025" h_swl="0.35" coefsound="10">
+    <domain lo="-0.3 0 -0.125" hi="1.625 0 1.45"/>
+    <fluid_box name="water" lo="0 0 0" hi="1.5 0 0.35"/>
+    <tank name="flume" lo="-0.175 0 0" hi="1.5 0 0.55" layers="3"/>
+    <wavemaker wave="regular" order="2" height="0.09" period="1.4" x="0" record_interval="0.02"/>
+    <damping_zone start="1.0" end="1.5"/>
+  </fluid>
+</kelp>
+)";
+
+using kc::test::expect_has;
+
+std::string with(const std::string& from, const std::string& to) {
+  return kc::test::replaced(kFlume, from, to);
+}
+
+std::string parse_error(const std::string& xml) {
+  return kc::test::error_of(xml, "flume.xml");
+}
+
+// The scene-building error of a case that parses.
+std::string scene_error(const std::string& xml) {
+  const kc::CaseSpec spec = kc::parse_case_string(xml, "flume.xml");
+  try {
+    ks::build_scene<2>(*spec.fluid);
+  } catch (const ks::SceneError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(CasefileWavemaker, ValidFlumeMapsOntoTheSpec) {
+  const kc::CaseSpec spec = kc::parse_case_string(kFlume, "flume.xml");
+  const ks::FluidSceneSpec& f = *spec.fluid;
+  ASSERT_TRUE(f.wavemaker.has_value());
+  const ks::WavemakerSceneSpec& w = *f.wavemaker;
+  EXPECT_EQ(w.wave, ks::WaveKind::Regular);
+  EXPECT_EQ(w.order, kh::WaveOrder::Second);
+  EXPECT_EQ(w.height, 0.09);
+  EXPECT_EQ(w.period, 1.4);
+  EXPECT_FALSE(w.depth.has_value());
+  EXPECT_EQ(w.ramp_periods, ks::WavemakerSceneSpec{}.ramp_periods);
+  EXPECT_EQ(w.x, 0.0);
+  EXPECT_EQ(w.layers, 3);
+  EXPECT_EQ(w.record_interval, 0.02);
+  EXPECT_EQ(w.line, 8);
+  ASSERT_EQ(f.damping_zones.size(), 1u);
+  EXPECT_EQ(f.damping_zones[0].start, 1.0);
+  EXPECT_EQ(f.damping_zones[0].end, 1.5);
+  EXPECT_EQ(f.damping_zones[0].beta, ks::DampingZoneSpec{}.beta);
+
+  // The scene carries the paddle motion of the reference wave: the stroke is Biesel's.
+  const ks::Scene<2> scene = ks::build_scene<2>(f);
+  ASSERT_TRUE(scene.regular_wave);
+  const kh::RegularPistonWavemaker reference(0.09, 1.4, 0.35, kh::WaveOrder::Second, 2.0);
+  EXPECT_DOUBLE_EQ(scene.regular_wave->stroke(), reference.stroke());
+  EXPECT_DOUBLE_EQ(scene.paddle_max_excursion, reference.max_excursion());
+  EXPECT_DOUBLE_EQ(scene.paddle_motion->displacement(3.7), reference.displacement(3.7));
+  EXPECT_TRUE(scene.wave_warnings.empty());  // Ur 10.9, H/L 0.039: within 2nd order
+  ASSERT_EQ(scene.damping_zones.size(), 1u);
+  EXPECT_EQ(scene.damping_zones[0].axis, 0);
+}
+
+// The XML flume and make_wave_flume for the same spec put the same particles (kind, position,
+// paddle group) in the same places.
+TEST(CasefileWavemaker, XmlFlumeEqualsProgrammaticFlume) {
+  const kc::CaseSpec spec = kc::parse_case_string(kFlume, "flume.xml");
+  const ks::Scene<2> scene = ks::build_scene<2>(*spec.fluid);
+
+  const auto motion =
+      std::make_shared<kh::RegularPistonWavemaker>(0.09, 1.4, 0.35, kh::WaveOrder::Second, 2.0);
+  ks::WaveFlumeSpec<2> fs;
+  fs.depth = 0.35;
+  fs.length = 1.5;
+  fs.freeboard = 0.2;
+  fs.layers = 3;
+  fs.beach = {1.0, 1.5, 10.0, 0};
+  fs.fluid.dp = 0.025;
+  fs.fluid.coefsound = 10;
+  const ks::WaveFlume<2> flume = ks::make_wave_flume<2>(fs, motion, motion->max_excursion());
+
+  using Key = std::array<long, 4>;  // kind, group, x and z in units of dp/2
+  auto keys = [](const ks::ParticleSet<2>& p) {
+    std::vector<Key> out;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      out.push_back({static_cast<long>(p.kind[i]), static_cast<long>(p.group[i]),
+                     std::lround(p.pos[i][0] / 0.0125), std::lround(p.pos[i][1] / 0.0125)});
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const ks::ParticleSet<2>& a = scene.particles;
+  const ks::ParticleSet<2>& b = flume.sim->particles();
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.count(ks::ParticleKind::Fluid), b.count(ks::ParticleKind::Fluid));
+  EXPECT_EQ(a.count(ks::ParticleKind::MovingBoundary), b.count(ks::ParticleKind::MovingBoundary));
+  EXPECT_EQ(keys(a), keys(b));
+  // Positions exactly on the same lattice (not only the same rounded keys).
+  double worst = 0;
+  std::vector<std::array<double, 2>> pa, pb;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    pa.push_back({a.pos[i][0], a.pos[i][1]});
+  for (std::size_t i = 0; i < b.size(); ++i)
+    pb.push_back({b.pos[i][0], b.pos[i][1]});
+  std::sort(pa.begin(), pa.end());
+  std::sort(pb.begin(), pb.end());
+  for (std::size_t i = 0; i < pa.size(); ++i)
+    worst = std::max({worst, std::abs(pa[i][0] - pb[i][0]), std::abs(pa[i][1] - pb[i][1])});
+  EXPECT_LT(worst, 1e-12);
+}
+
+TEST(CasefileWavemaker, JonswapAttributesWithARegularWaveAreRefused) {
+  const std::string msg = parse_error(with(R"(x="0" record)", R"(x="0" hs="0.1" record)"));
+  expect_has(msg, "flume.xml:8");
+  expect_has(msg, "<wavemaker>");
+  expect_has(msg, "'hs'");
+  expect_has(msg, "wave=\"regular\"");
+  const std::string order =
+      parse_error(with(R"(wave="regular" order="2" height="0.09" period="1.4")",
+                       R"(wave="jonswap" order="2" hs="0.09" tp="1.4")"));
+  expect_has(order, "flume.xml:8");
+  expect_has(order, "'order'");
+  expect_has(order, "wave=\"jonswap\"");
+}
+
+TEST(CasefileWavemaker, MissingWaveAttributesAreNamed) {
+  const std::string msg = parse_error(with(R"(height="0.09" )", ""));
+  expect_has(msg, "flume.xml:8");
+  expect_has(msg, "<wavemaker>");
+  expect_has(msg, "missing attribute 'height'");
+  expect_has(msg, "[m]");
+  const std::string tp = parse_error(with(R"(wave="regular" order="2" height="0.09" period="1.4")",
+                                          R"(wave="jonswap" hs="0.09")"));
+  expect_has(tp, "missing attribute 'tp'");
+}
+
+TEST(CasefileWavemaker, PaddleOutsideTheTankOrWithoutRoomIsRefused) {
+  const std::string outside = scene_error(with(R"(x="0" record)", R"(x="1.8" record)"));
+  expect_has(outside, "flume.xml:8: <wavemaker>");
+  expect_has(outside, "attribute 'x' = 1.8 m");
+  expect_has(outside, "not inside a <tank>");
+  expect_has(outside, "(-0.175, 1.5) m (line 7)");
+  // Inside the tank but without room behind it for the stroke (48 mm + 3 layers).
+  const std::string cramped = scene_error(
+      with(R"(<tank name="flume" lo="-0.175 0 0")", R"(<tank name="flume" lo="-0.1 0 0")"));
+  expect_has(cramped, "flume.xml:8: <wavemaker>");
+  expect_has(cramped, "attribute 'x' = 0 m");
+  expect_has(cramped, "behind the inner wall of the <tank> at line 7");
+  expect_has(cramped, "allowed: x >= ");
+}
+
+TEST(CasefileWavemaker, DampingZoneOutsideTheTankIsRefused) {
+  const std::string msg = scene_error(with(R"(end="1.5")", R"(end="1.7")"));
+  expect_has(msg, "flume.xml:9: <damping_zone>");
+  expect_has(msg, "attribute 'end' = 1.7 m");
+  expect_has(msg, "the <tank> at line 7");
+  expect_has(msg, "[-0.175, 1.5] m");
+  const std::string empty = scene_error(with(R"(end="1.5")", R"(end="1.0")"));
+  expect_has(empty, "flume.xml:9: <damping_zone>");
+  expect_has(empty, "nonzero length");
+}
+
+TEST(CasefileWavemaker, MdbcWithAWavemakerIsRefused) {
+  const std::string msg =
+      scene_error(with(R"(coefsound="10")", R"(coefsound="10" boundary="mdbc")"));
+  expect_has(msg, "flume.xml:8: <wavemaker>");
+  expect_has(msg, "boundary=\"mdbc\"");
+}
+
+// Waves beyond 2nd-order theory or the breaking limit build, with warnings (kelp info / run
+// print them). H = 0.1 m, T = 3 s in h = 0.35 m: Ursell = H L^2 / h^3 ~ 70 >> 26.3 (a long
+// stroke: the tank and domain reach further back).
+TEST(CasefileWavemaker, ValidityProblemsAreWarningsNotErrors) {
+  std::string xml = with(R"(height="0.09" period="1.4")", R"(height="0.1" period="3")");
+  xml = kc::test::replaced(xml, R"(<tank name="flume" lo="-0.175 0 0")",
+                           R"(<tank name="flume" lo="-0.5 0 0")");
+  xml = kc::test::replaced(xml, R"(<domain lo="-0.3 0 -0.125")", R"(<domain lo="-0.7 0 -0.125")");
+  const kc::CaseSpec spec = kc::parse_case_string(xml, "flume.xml");
+  const ks::Scene<2> scene = ks::build_scene<2>(*spec.fluid);
+  ASSERT_TRUE(scene.regular_wave);
+  const double ursell = scene.regular_wave->target().ursell();
+  EXPECT_GT(ursell, kh::kUrsellSecondOrderLimit);
+  ASSERT_FALSE(scene.wave_warnings.empty());
+  expect_has(scene.wave_warnings[0], "Ursell");
+}
+
+TEST(CasefileWavemaker, JonswapSeaBuildsWithAnExcursionBound) {
+  const kc::CaseSpec spec =
+      kc::parse_case_string(with(R"(wave="regular" order="2" height="0.09" period="1.4")",
+                                 R"(wave="jonswap" hs="0.06" tp="1.4" seed="7" components="50")"),
+                            "flume.xml");
+  const ks::WavemakerSceneSpec& w = *spec.fluid->wavemaker;
+  EXPECT_EQ(w.jonswap.seed, 7u);
+  EXPECT_EQ(w.jonswap.components, 50);
+  const ks::Scene<2> scene = ks::build_scene<2>(*spec.fluid);
+  EXPECT_FALSE(scene.regular_wave);
+  ASSERT_TRUE(scene.paddle_motion);
+  // The sampled largest excursion bounds the motion at arbitrary times.
+  for (double t : {3.3, 7.7, 11.1, 25.0})
+    EXPECT_LE(std::abs(scene.paddle_motion->displacement(t)), scene.paddle_max_excursion * 1.05);
+  EXPECT_GT(scene.paddle_max_excursion, 0.0);
+}
+
+}  // namespace

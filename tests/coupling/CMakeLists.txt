@@ -1,0 +1,13 @@
+# tests/coupling: fluid-stem two-way coupling (particle kinematics, wrench sums, momentum
+# exchange, hydrostatic tank). CI-sized (label coupling); the finer and extreme-stem runs carry
+# only the label validation (a two-item LABELS list is split apart by gtest_discover_tests).
+add_executable(test_coupling
+  test_kinematics.cpp
+  test_hydrostatic.cpp
+)
+target_link_libraries(test_coupling PRIVATE GTest::gtest_main kelp_coupling kelp_warnings)
+gtest_discover_tests(test_coupling TEST_FILTER "-*Validation*" PROPERTIES LABELS coupling
+                     ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_coupling TEST_FILTER "*Validation*" TEST_SUFFIX _validation
+                     PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1
+                     DISCOVERY_TIMEOUT 60)

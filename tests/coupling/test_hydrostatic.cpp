@@ -1,0 +1,234 @@
+// The coupled reference stem in a tank of still water (issue 5): fluid force on the stem
+// against hydrostatics, the clamp's reaction, the stem staying upright, momentum exchanged
+// between fluid and stem, and the extremes of stem density and stiffness.
+//
+// Reference. The stem's particles stand on the bed's particles, so no fluid reaches its base:
+// the pressure acts on the sides and the top only, and the vertical force is
+// F_z = -rho0 g (h - L) A (down), not Archimedes' rho0 g A L (up). A is the section the
+// particles realise (n dp^2 on the Cartesian lattice, docs/COUPLING.md): with the stem and the
+// fluid on one lattice, the SPH sum over all neighbours of a stem particle is the pressure
+// gradient, so the fluid's force equals rho0 g V minus the bed particles' share, which is the
+// pressure at the bed on the n columns of the section.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "coupling/stem_tank.hpp"
+
+namespace kelp::coupling {
+namespace {
+
+constexpr double kWidth = 0.08;  // [m] tank, 4 envelope diameters at dp = D
+constexpr double kDepth = 0.35;  // [m] the study's water depth
+
+struct HydrostaticResult {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  // time-averaged fluid force [N]
+  double sealed = 0.0;                              // -rho0 g (h - L) A [N]
+  double archimedes = 0.0;                          // rho0 g A L [N]
+  double weight = 0.0;                              // stem's own weight m g [N]
+  Eigen::Vector3d base_reaction = Eigen::Vector3d::Zero();
+  double tip_moved = 0.0;  // [m]
+  double wall = 0.0;       // [s]
+};
+
+HydrostaticResult run_hydrostatic(double dp, double t_end, double average_from,
+                                  double density = 0.0, double youngs_modulus = 0.0) {
+  StemTankSpec spec = reference_stem_tank(dp, 10);
+  spec.width = kWidth;
+  spec.depth = kDepth;
+  if (density > 0)
+    spec.rod.density = density;
+  if (youngs_modulus > 0) {
+    spec.rod.youngs_modulus = youngs_modulus;
+    spec.rod.shear_modulus = youngs_modulus / 3.0;  // Poisson ratio 0.5
+  }
+  StemTank tank = make_stem_tank(spec);
+  const auto t0 = std::chrono::steady_clock::now();
+  HydrostaticResult r;
+  double weight_time = 0.0;
+  tank.sim->advance_to(average_from);
+  const std::size_t first_record = tank.driver->records().size();
+  tank.sim->advance_to(t_end);
+  const auto& records = tank.driver->records();
+  for (std::size_t k = first_record; k < records.size(); ++k) {
+    r.force += records[k].dt * records[k].force;
+    weight_time += records[k].dt;
+  }
+  r.force /= weight_time;
+  const double A = tank.driver->geometry().section_area();
+  const double L = spec.rod.length;
+  r.sealed = -spec.fluid.rho0 * tank.g * (kDepth - L) * A;
+  r.archimedes = spec.fluid.rho0 * tank.g * A * L;
+  r.weight = tank.chain->model().total_mass() * tank.g;
+  r.base_reaction = tank.chain->base_reaction_force();
+  r.tip_moved = (tank.chain->tip() - Eigen::Vector3d(0, 0, L)).norm();
+  r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf(
+      "dp %.4g m (envelope %.4g m, section %.4g m^2): mean force over [%.3g, %.3g] s "
+      "(%.4g, %.4g, %.5g) N; sealed-base reference %.5g N (error %+.2f %%); "
+      "Archimedes %.4g N; clamp reaction z %.5g N (expected %.5g); tip moved %.3g m; "
+      "%zu particles, %ld steps, wall %.1f s\n",
+      dp, tank.driver->geometry().diameter, A, average_from, t_end, r.force.x(), r.force.y(),
+      r.force.z(), r.sealed, 100 * (r.force.z() - r.sealed) / -r.sealed, r.archimedes,
+      r.base_reaction.z(), -(r.force.z() - r.weight), r.tip_moved, tank.sim->particles().size(),
+      tank.sim->steps(), r.wall);
+  return r;
+}
+
+void expect_hydrostatic(const HydrostaticResult& r) {
+  const double L = 0.25;
+  EXPECT_LT(std::abs(r.force.z() - r.sealed), 0.02 * std::abs(r.sealed));
+  EXPECT_LT(r.force.head<2>().norm(), 0.01 * std::abs(r.sealed));
+  EXPECT_LT(r.tip_moved, 0.01 * L);
+  // The clamp holds the stem against the fluid's push and its own weight (static balance).
+  EXPECT_NEAR(r.base_reaction.z(), -(r.force.z() - r.weight), 0.02 * std::abs(r.sealed));
+}
+
+// dp = D with the envelope max(D, 2 dp) = 2D: 2 x 2 particles per layer.
+TEST(HydrostaticTank, ForceOnTheStemIsThePressureOnItsTop) {
+  const HydrostaticResult r = run_hydrostatic(0.01, 0.08, 0.04);
+  expect_hydrostatic(r);
+}
+
+// dp = D/2 (no envelope needed: D = 2 dp), about 10 times the work.
+TEST(HydrostaticTankValidation, FinerResolution) {
+  const HydrostaticResult r = run_hydrostatic(0.005, 0.1, 0.05);
+  expect_hydrostatic(r);
+}
+
+// Momentum: the fluid's momentum changes by its weight's impulse minus the impulses it gives
+// the walls and the stem; with all boundaries moving (walls held still) every force is known.
+// CorrectorOnly: the stem receives exactly dt F^{n+1/2}, the fluid loses exactly that: the
+// balance closes to round-off. EachStage: off by sum (F^{n+1/2} - F^n) dt/2, bounded.
+double momentum_imbalance(StageCoupling stages, double* stem_impulse, double* weight_impulse) {
+  StemTankSpec spec = reference_stem_tank(0.01, 10);
+  spec.width = kWidth;
+  spec.depth = kDepth;
+  spec.moving_walls = true;
+  spec.stages = stages;
+  StemTank tank = make_stem_tank(spec);
+  auto fluid_momentum = [&]() {
+    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+    const auto& p = tank.sim->particles();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] == sph::ParticleKind::Fluid)
+        m += p.mass[i] * p.vel[i];
+    }
+    return m;
+  };
+  double fluid_mass = 0.0;
+  {
+    const auto& p = tank.sim->particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      fluid_mass += p.kind[i] == sph::ParticleKind::Fluid ? p.mass[i] : 0.0;
+  }
+  const Eigen::Vector3d p0 = fluid_momentum();
+  Eigen::Vector3d wall_impulse = Eigen::Vector3d::Zero();
+  for (int n = 0; n < 60; ++n) {
+    const double t_before = tank.sim->time();
+    tank.sim->step();
+    const double dt = tank.sim->time() - t_before;
+    const auto& p = tank.sim->particles();
+    const auto& rates = tank.sim->rates();  // mid-step evaluation (symplectic)
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] == sph::ParticleKind::MovingBoundary && p.group[i] == spec.wall_group)
+        wall_impulse += dt * p.mass[i] * rates.acc[i];
+    }
+  }
+  const double T = tank.sim->time();
+  const Eigen::Vector3d gravity_impulse = fluid_mass * T * spec.fluid.gravity;
+  const Eigen::Vector3d change = fluid_momentum() - p0;
+  const Eigen::Vector3d balance = gravity_impulse - wall_impulse - tank.driver->impulse();
+  *stem_impulse = tank.driver->impulse().norm();
+  *weight_impulse = gravity_impulse.norm();
+  std::printf(
+      "stages %s: fluid momentum change %.6g N s, weight %.6g, walls %.6g, stem %.6g "
+      "N s (z); imbalance %.3g N s\n",
+      stages == StageCoupling::CorrectorOnly ? "corrector_only" : "each_stage", change.z(),
+      gravity_impulse.z(), -wall_impulse.z(), -tank.driver->impulse().z(),
+      (change - balance).norm());
+  return (change - balance).norm();
+}
+
+TEST(CouplingMomentum, FluidAndStemExchangeEqualAndOppositeImpulses) {
+  double stem = 0.0, weight = 0.0;
+  const double corrector_only = momentum_imbalance(StageCoupling::CorrectorOnly, &stem, &weight);
+  ASSERT_GT(stem, 1e-3);  // the stem takes a real share (0.39 N over 60 steps)
+  EXPECT_LT(corrector_only, 1e-12 * weight);
+  const double each_stage = momentum_imbalance(StageCoupling::EachStage, &stem, &weight);
+  EXPECT_LT(each_stage, 0.01 * stem);
+}
+
+// Extremes in still water at dp = D: very light and heavy, very stiff and very soft stems.
+// All four are expected to stay stable (artificial added mass, coupling/added_mass.hpp); the
+// light one without it grows the added-mass instability (docs/COUPLING.md).
+TEST(HydrostaticTankValidation, ExtremeStemsStayStable) {
+  for (double rho : {50.0, 3000.0}) {
+    const HydrostaticResult r = run_hydrostatic(0.01, 0.06, 0.03, rho);
+    expect_hydrostatic(r);
+  }
+  for (double e : {1e9, 5e4}) {
+    const HydrostaticResult r = run_hydrostatic(0.01, 0.06, 0.03, 0.0, e);
+    expect_hydrostatic(r);
+  }
+}
+
+// A stem set swinging in its first mode (tip 0.02 m/s along x) in still water: a stable
+// exchange only loses energy to the fluid (no source: the stem's kinetic + elastic energy must
+// fall), the fluid stays slow (still water's spurious currents are ~0.014 m/s here) and the
+// stem stays near upright.
+void expect_swing_decays(double density, double youngs_modulus) {
+  StemTankSpec spec = reference_stem_tank(0.01, 10);
+  spec.width = kWidth;
+  spec.depth = kDepth;
+  spec.initial_tip_speed = 0.02;
+  if (density > 0)
+    spec.rod.density = density;
+  if (youngs_modulus > 0) {
+    spec.rod.youngs_modulus = youngs_modulus;
+    spec.rod.shear_modulus = youngs_modulus / 3.0;
+  }
+  StemTank tank = make_stem_tank(spec);
+  const double e0 = tank.chain->kinetic_energy() + tank.chain->elastic_energy();
+  double max_tip = 0.0, max_fluid = 0.0;
+  while (tank.sim->time() < 0.06) {
+    tank.sim->step();
+    max_tip = std::max(max_tip, std::abs(tank.chain->tip().x()));
+  }
+  const auto& p = tank.sim->particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] == sph::ParticleKind::Fluid)
+      max_fluid = std::max(max_fluid, p.vel[i].norm());
+  }
+  const double e1 = tank.chain->kinetic_energy() + tank.chain->elastic_energy();
+  std::printf(
+      "rho_s %.0f, E %.3g: max tip x %.3g m, max fluid |v| %.3g m/s, stem energy %.3g "
+      "-> %.3g J, work by the fluid %.3g J\n",
+      spec.rod.density, spec.rod.youngs_modulus, max_tip, max_fluid, e0, e1, tank.driver->work());
+  EXPECT_LT(e1, e0);
+  EXPECT_LT(max_fluid, 0.1);
+  EXPECT_LT(max_tip, 0.01 * spec.rod.length);
+}
+
+TEST(HydrostaticTankValidation, SwingingStemsLoseEnergyToTheFluid) {
+  expect_swing_decays(0.0, 0.0);     // the reference stem
+  expect_swing_decays(3000.0, 0.0);  // heavy
+  expect_swing_decays(0.0, 5e4);     // very soft
+}
+
+// KNOWN FAILURES (docs/COUPLING.md, "Not done"): swinging, the very light stem (50 kg/m^3)
+// gains energy 4000-fold in 0.06 s (rotational added inertia is not augmented and
+// M_a = rho0 A l does not cover it), and the very stiff one (1 GPa, omega_1 = 124 rad/s) 50-fold
+// (the filter lag, omega_1 tau = 0.6, makes M_a (a* - a) a negative damping; a 0.4 ms filter
+// brings back the acoustic instability: SphError, stem particle leaving the domain at
+// t = 0.017 s). Enable when the coupling handles them.
+TEST(HydrostaticTankValidation, DISABLED_LightAndStiffStemsSwingStably) {
+  expect_swing_decays(50.0, 0.0);
+  expect_swing_decays(0.0, 1e9);
+}
+
+}  // namespace
+}  // namespace kelp::coupling

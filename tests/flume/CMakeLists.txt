@@ -1,0 +1,14 @@
+# tests/flume: the numerical wave flume (damping zone, piston driver, the reference-wave flume
+# against 2nd-order Stokes). The CI-size validation flume carries the label validation only
+# (a list "flume;validation" would be split by gtest_discover_tests' PROPERTIES and lose the
+# ENVIRONMENT setting).
+add_executable(test_flume
+  test_flume_units.cpp
+  test_flume.cpp
+)
+target_link_libraries(test_flume PRIVATE GTest::gtest_main kelp_sph kelp_hydro kelp_warnings)
+gtest_discover_tests(test_flume TEST_FILTER "-*Validation*" PROPERTIES LABELS flume
+                     ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_flume TEST_FILTER "*Validation*" TEST_SUFFIX _validation
+                     PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1
+                     DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,124 @@
+// Shared by the flume tests and bench/sph_flume: runs the 2D (or narrow 3D) piston flume for
+// the reference wave and records free-surface elevation at a set of x positions and the
+// horizontal velocity at one probe, sampled at a fixed interval with the SPH gauges.
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "hydro/wavemaker.hpp"
+#include "sph/gauges.hpp"
+#include "sph/wave_flume.hpp"
+
+namespace kelp::flume {
+
+using sph::Real;
+
+// The reference wave of the study (H 0.09 m, T 1.40 s, h 0.35 m; L = 2.282 m).
+constexpr Real kHeight = 0.09, kPeriod = 1.4, kDepth = 0.35;
+
+struct FlumeRunConfig {
+  Real dp = 0.0175;
+  Real coefsound = 10;
+  Real alpha = 0.01;  // artificial viscosity
+  sph::BoundaryMethod boundary = sph::BoundaryMethod::Dbc;
+  sph::Viscosity viscosity = sph::Viscosity::Artificial;  // Laminar: nu = 1e-6 m^2/s
+  sph::TimeScheme scheme = sph::TimeScheme::Verlet;
+  hydro::WaveOrder order = hydro::WaveOrder::Second;
+  Real ramp_periods = 2;
+  Real length = 5.25;                   // paddle -> far wall [m]
+  Real beach_start = 2.8;               // damping zone start [m] (f = 0)
+  Real beach_end = 5.25;                // full damping from here to the wall [m]
+  Real beta = 10;                       // [1/s]
+  std::vector<Real> gauges_x = {2.28};  // elevation gauges [m]
+  std::vector<Real> probes_x = {2.28};  // velocity probes at z = probe_z [m]
+  Real probe_z = 0.175;                 // mid-depth [m]
+  Real t_end = 12.0;                    // [s]
+  Real sample_dt = 0.01;                // [s]
+  Real width = 0;                       // 3D only
+  bool verbose = false;
+};
+
+struct FlumeRecord {
+  std::vector<Real> t;
+  std::vector<std::vector<Real>> eta;  // per gauge: surface - depth [m]
+  std::vector<std::vector<Real>> u;    // per probe: horizontal velocity [m/s]
+  Real fluid_mass0 = 0, fluid_mass1 = 0;
+  std::size_t fluid_count0 = 0, fluid_count1 = 0;
+  std::size_t particles = 0;
+  long steps = 0;
+  double wall_s = 0;
+  std::vector<sph::PaddleSample<2>> paddle;  // 2D runs only
+};
+
+template <int D>
+FlumeRecord run_flume(const FlumeRunConfig& c) {
+  const hydro::RegularPistonWavemaker wm(kHeight, kPeriod, kDepth, c.order, c.ramp_periods);
+  auto motion = std::make_shared<hydro::RegularPistonWavemaker>(wm);
+  sph::WaveFlumeSpec<D> spec;
+  spec.depth = kDepth;
+  spec.length = c.length;
+  spec.width = c.width;
+  spec.beach = {c.beach_start, c.beach_end, c.beta, 0};
+  spec.fluid.dp = c.dp;
+  spec.fluid.coefsound = c.coefsound;
+  spec.fluid.alpha = c.alpha;
+  spec.fluid.boundary = c.boundary;
+  spec.fluid.viscosity = c.viscosity;
+  spec.fluid.scheme = c.scheme;
+  auto flume = sph::make_wave_flume<D>(spec, motion, wm.max_excursion());
+  auto& sim = *flume.sim;
+  sph::GaugeSampler<D> gauge(sim.model(), sim.domain());
+  FlumeRecord r;
+  r.eta.resize(c.gauges_x.size());
+  r.u.resize(c.probes_x.size());
+  r.fluid_mass0 = flume.fluid_mass;
+  r.fluid_count0 = flume.fluid_count;
+  r.particles = sim.particles().size();
+  const auto start = std::chrono::steady_clock::now();
+  const int n = static_cast<int>(std::lround(c.t_end / c.sample_dt));
+  for (int k = 0; k <= n; ++k) {
+    const Real t = k * c.sample_dt;
+    if (t > 0)
+      sim.advance_to(t);
+    gauge.bind(sim.particles());
+    r.t.push_back(t);
+    for (std::size_t g = 0; g < c.gauges_x.size(); ++g) {
+      sph::Vec<D> x = sph::Vec<D>::Zero();
+      x[0] = c.gauges_x[g];
+      if (D == 3)
+        x[1] = 0.5 * c.width;
+      r.eta[g].push_back(gauge.elevation(x) - kDepth);
+    }
+    for (std::size_t g = 0; g < c.probes_x.size(); ++g) {
+      sph::Vec<D> x = sph::Vec<D>::Zero();
+      x[0] = c.probes_x[g];
+      x[D - 1] = c.probe_z;
+      if (D == 3)
+        x[1] = 0.5 * c.width;
+      r.u[g].push_back(gauge.velocity(x)[0]);
+    }
+    if (c.verbose && k % 100 == 0) {
+      std::printf("t = %.2f s, steps %ld, eta0 = %.4f m, %.1f s wall\n", t, sim.steps(),
+                  r.eta[0].back(),
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      std::fflush(stdout);
+    }
+  }
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.steps = sim.steps();
+  const auto& p = sim.particles();
+  r.fluid_count1 = p.count(sph::ParticleKind::Fluid);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (sph::is_fluid(p.kind[i]))
+      r.fluid_mass1 += p.mass[i];
+  }
+  if constexpr (D == 2)
+    r.paddle = flume.paddle->record();
+  return r;
+}
+
+}  // namespace kelp::flume

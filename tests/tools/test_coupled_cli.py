@@ -1,0 +1,127 @@
+"""End-to-end test of a stem coupled to an SPH fluid from XML: `kelp run
+xmlcases/hydrostatic_tank.xml` (the reference stem clamped upright in still water) gives the
+hydrostatic force on the stem's exposed faces, F_z = -rho0 g (h - L) A_section
+(docs/COUPLING.md), no side force, an upright stem, and the per-stem outputs; a failing chain
+stops the run with the diagnosis and keeps the output.
+
+Run by ctest with Debian's python3: KELP_BIN and KELP_SOURCE_DIR come from the environment."""
+import csv
+import os
+import subprocess
+import tempfile
+import time
+import unittest
+
+import h5py
+import numpy as np
+
+KELP = os.environ["KELP_BIN"]
+SRC = os.environ["KELP_SOURCE_DIR"]
+TANK = os.path.join(SRC, "xmlcases", "hydrostatic_tank.xml")
+
+# The case of hydrostatic_tank.xml.
+RHO0, G, H = 1000.0, 9.81, 0.35  # water [kg/m^3], gravity [m/s^2], depth [m]
+L, DP, ENVELOPE = 0.25, 0.01, 0.02  # stem length, particle spacing, envelope diameter [m]
+END = 0.06  # [s] run length of the test (the force settles within ~0.01 s)
+
+
+def cartesian_section(envelope, dp):
+    """Section the cartesian stem lattice realises: n cells of dp^2 whose centres
+    ((i + 1/2) dp, (j + 1/2) dp) lie within the envelope's circle (docs/COUPLING.md)."""
+    r = 0.5 * envelope
+    k = np.arange(-int(np.ceil(r / dp)) - 1, int(np.ceil(r / dp)) + 1) + 0.5
+    x, y = np.meshgrid(k * dp, k * dp)
+    return np.count_nonzero(x**2 + y**2 < r**2) * dp * dp
+
+
+def run(*args):
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    return subprocess.run([KELP, *args], capture_output=True, text=True, timeout=600, env=env)
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+class CoupledCli(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.out = self.tmp.name
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def test_hydrostatic_tank_force_is_the_pressure_on_the_top(self):
+        out = os.path.join(self.out, "tank")
+        start = time.monotonic()
+        r = run("run", TANK, "--out", out, "--set", "run.end_time=%g" % END, "--threads", "1")
+        wall = time.monotonic() - start
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertIn("stem 'stem' coupled: 100 particles", r.stdout)
+        self.assertRegex(r.stdout, r"t = 0\.0600 / 0\.0600 s .* stem: tip \(.*\) m, F \(.*\) N")
+        self.assertRegex(r.stdout, r"stem 'stem': tip \(.*\) m, displacement")
+        self.assertIn("fluid force (", r.stdout)
+
+        head, c = read_csv(os.path.join(out, "stem_coupling.csv"))
+        self.assertEqual(head, ["time_s", "dt_s", "Fx_N", "Fy_N", "Fz_N", "Mx_base_Nm",
+                                "My_base_Nm", "Mz_base_Nm", "power_W", "work_J"])
+        self.assertAlmostEqual(c[-1, 0], END, delta=1e-9)
+        np.testing.assert_allclose(np.cumsum(c[:, 1]), c[:, 0], rtol=1e-9)  # one row a step
+        late = c[:, 0] > 0.5 * END
+        mean = np.sum(c[late, 1, None] * c[late, 2:5], axis=0) / np.sum(c[late, 1])
+        area = cartesian_section(ENVELOPE, DP)
+        self.assertAlmostEqual(area, 4 * DP * DP, delta=1e-12)
+        sealed = -RHO0 * G * (H - L) * area
+        error = mean[2] / sealed - 1
+        print("hydrostatic_tank.xml: mean F over [%.3g, %.3g] s = (%.3g, %.3g, %.6f) N; "
+              "reference -rho0 g (h - L) A = %.6f N (A = %.3g m^2): error %+.3f %%; wall %.1f s"
+              % (0.5 * END, END, mean[0], mean[1], mean[2], sealed, area, 100 * error, wall))
+        self.assertLess(abs(error), 0.02)
+        self.assertLess(np.abs(c[late, 2:4]).max(), 1e-3 * abs(sealed))
+
+        # The stem stays upright: tip within 1 % of L of its rest position at every output.
+        head, tip = read_csv(os.path.join(out, "stem_tip.csv"))
+        self.assertEqual(head[:4], ["time_s", "x_m", "y_m", "z_m"])
+        np.testing.assert_allclose(tip[:, 0], np.arange(0, END + 1e-9, 0.01), atol=1e-12)
+        moved = np.linalg.norm(tip[:, 1:4] - [0, 0, L], axis=1)
+        self.assertLess(moved.max(), 0.01 * L)
+
+        # Stem frames in results.h5 (one per fluid snapshot), fluid frames in fluid.h5.
+        with h5py.File(os.path.join(out, "results.h5")) as f:
+            self.assertEqual(f.attrs["status"], "completed")
+            self.assertEqual(f["stems/stem/time"].shape[0], tip.shape[0])
+            self.assertEqual(f["stems/stem/nodes"].shape[1], 11)  # 10 segments
+        with h5py.File(os.path.join(out, "fluid.h5")) as f:
+            self.assertEqual(f.attrs["status"], "completed")
+            self.assertEqual(f["fluid/time"].shape[0], tip.shape[0])
+            kind = f["fluid/kind"][:]
+            self.assertEqual(int((kind == 2).sum()), 100)  # the stem's moving boundary
+        self.assertTrue(os.path.exists(os.path.join(out, "results.xmf")))
+
+    def test_failing_chain_stops_with_the_diagnosis_and_keeps_the_output(self):
+        out = os.path.join(self.out, "fail")
+        r = run("run", TANK, "--out", out, "--set", "run.end_time=0.01",
+                "--set", "solver.max_steps=1", "--threads", "1")
+        self.assertEqual(r.returncode, 3, r.stdout + r.stderr)
+        self.assertIn("kelp: FAILED: coupled stem:", r.stdout)
+        with h5py.File(os.path.join(out, "fluid.h5")) as f:
+            self.assertTrue(f.attrs["status"].startswith("failed: coupled stem:"))
+            self.assertTrue("diagnostic" in f)
+        with h5py.File(os.path.join(out, "results.h5")) as f:
+            self.assertTrue(f.attrs["status"].startswith("failed: coupled stem:"))
+        self.assertTrue(os.path.exists(os.path.join(out, "stem_coupling.csv")))
+
+    def test_check_and_info_show_the_coupled_stem(self):
+        r = run("check", TANK)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("3D SPH fluid scene with 1 coupled stem(s)", r.stdout)
+        r = run("info", TANK)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn('<stem name="stem">: 100 moving boundary (coupled', r.stdout)
+        self.assertIn("100 fluid particles carved", r.stdout)
+
+
+if __name__ == "__main__":
+    unittest.main()
