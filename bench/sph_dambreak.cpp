@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   FluidOptions<3> opt;
   opt.dp = dp;
   opt.h_swl = 0.3;
+  opt.alpha = 0.1;  // artificial viscosity of the DualSPHysics 5.4 example (bench/dambreak3d.xml)
   opt.kernel =
       (argc > 3 && std::strcmp(argv[3], "wendland") == 0) ? Kernel::Wendland : Kernel::CubicSpline;
   opt.scheme = (argc > 4 && std::strcmp(argv[4], "symplectic") == 0) ? TimeScheme::Symplectic
@@ -114,6 +115,7 @@ int main(int argc, char** argv) {
     }
     if (threads == 1)
       std::printf("  interaction, list reused: %.4f s CPU time (1 thread, best of 5)\n", cpu_best);
+    const auto a2c = clock();
     const DtChoice dtc = choose_dt(p, rates, sim.model());
     const auto a3 = clock();
     check_state(p, dom, StepContext{sim.time(), sim.steps(), &dtc});
@@ -124,7 +126,7 @@ int main(int argc, char** argv) {
     std::printf(
         "  stages (s): cell binning %.4f, interaction %.4f (first call on fresh scratch, "
         "with list build and allocations: %.4f), dt choice %.4f, guards %.4f, reorder %.4f\n",
-        secs(a0, a1), secs(a1b, a2), secs(a1, a1b), secs(a2, a3), secs(a3, a4), secs(a4, a5));
+        secs(a0, a1), secs(a1b, a2), secs(a1, a1b), secs(a2c, a3), secs(a3, a4), secs(a4, a5));
     // Candidates the stencil visits per pair within 2h (all particles, all kinds): the classic
     // 3^3 stencil of 2h cells (sub 1) and the 5^3 stencil of h cells the solver uses (sub 2).
     if (threads == 1) {
