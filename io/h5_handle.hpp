@@ -110,4 +110,37 @@ inline hid_t check_id(hid_t id, const std::string& what) {
   return id;
 }
 
+// Creates or overwrites a scalar variable-length UTF-8 string attribute of obj.
+inline void write_string_attr(hid_t obj, const char* name, const std::string& value,
+                              const std::string& where) {
+  const std::string what = "writing attribute '" + std::string(name) + "' of " + where;
+  Type type(check_id(H5Tcopy(H5T_C_S1), what));
+  check(H5Tset_size(type.get(), H5T_VARIABLE), what);
+  check(H5Tset_cset(type.get(), H5T_CSET_UTF8), what);
+  const htri_t exists = H5Aexists(obj, name);
+  check(exists, what);
+  if (exists > 0)
+    check(H5Adelete(obj, name), what);
+  Space space(check_id(H5Screate(H5S_SCALAR), what));
+  Attribute attr(
+      check_id(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), what));
+  const char* text = value.c_str();
+  check(H5Awrite(attr.get(), type.get(), &text), what);
+}
+
+// Creates or overwrites a scalar numeric attribute (file_type on disk, mem_type of T).
+template <typename T>
+void write_scalar_attr(hid_t obj, const char* name, hid_t file_type, hid_t mem_type, T value,
+                       const std::string& where) {
+  const std::string what = "writing attribute '" + std::string(name) + "' of " + where;
+  const htri_t exists = H5Aexists(obj, name);
+  check(exists, what);
+  if (exists > 0)
+    check(H5Adelete(obj, name), what);
+  Space space(check_id(H5Screate(H5S_SCALAR), what));
+  Attribute attr(
+      check_id(H5Acreate2(obj, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), what));
+  check(H5Awrite(attr.get(), mem_type, &value), what);
+}
+
 }  // namespace kelp::io::h5

@@ -28,6 +28,8 @@ namespace kelp::io {
 namespace {
 
 namespace fs = std::filesystem;
+using h5::write_scalar_attr;
+using h5::write_string_attr;
 
 constexpr hsize_t kChunkFrames = 64;                       // frames per chunk, at most
 constexpr std::size_t kMaxChunkBytes = 512 * 1024;         // stays under HDF5's 1 MiB chunk cache
@@ -105,39 +107,6 @@ void validate_stem_name(const std::string& name) {
   if (name.empty() || name == "." || name == ".." || bad_chars)
     throw OutputError("invalid stem name '" + name +
                       "': must be non-empty and contain no '/', '\\', ':' or control characters");
-}
-
-h5::Type make_string_type() {
-  h5::Type type(h5::check_id(H5Tcopy(H5T_C_S1), "H5Tcopy"));
-  h5::check(H5Tset_size(type.get(), H5T_VARIABLE), "H5Tset_size");
-  h5::check(H5Tset_cset(type.get(), H5T_CSET_UTF8), "H5Tset_cset");
-  return type;
-}
-
-// Creates or overwrites a scalar variable-length UTF-8 string attribute.
-void write_string_attr(hid_t obj, const char* name, const std::string& value,
-                       const std::string& where) {
-  const std::string what = "writing attribute '" + std::string(name) + "' of " + where;
-  h5::Type type = make_string_type();
-  const htri_t exists = H5Aexists(obj, name);
-  h5::check(exists, what);
-  if (exists > 0)
-    h5::check(H5Adelete(obj, name), what);
-  h5::Space space(h5::check_id(H5Screate(H5S_SCALAR), what));
-  h5::Attribute attr(
-      h5::check_id(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), what));
-  const char* text = value.c_str();
-  h5::check(H5Awrite(attr.get(), type.get(), &text), what);
-}
-
-template <typename T>
-void write_scalar_attr(hid_t obj, const char* name, hid_t file_type, hid_t mem_type, T value,
-                       const std::string& where) {
-  const std::string what = "writing attribute '" + std::string(name) + "' of " + where;
-  h5::Space space(h5::check_id(H5Screate(H5S_SCALAR), what));
-  h5::Attribute attr(
-      h5::check_id(H5Acreate2(obj, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), what));
-  h5::check(H5Awrite(attr.get(), mem_type, &value), what);
 }
 
 // An empty float64 dataset of shape (0, row...) extendible along the first axis.

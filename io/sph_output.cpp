@@ -24,6 +24,8 @@ namespace kelp::io {
 namespace {
 
 namespace fs = std::filesystem;
+using h5::write_scalar_attr;
+using h5::write_string_attr;
 
 constexpr hsize_t kMaxChunkParticles = 1 << 16;            // particles per chunk of a frame
 constexpr std::size_t kXdmfAlwaysRewriteBytes = 1u << 20;  // see maybe_write_xdmf()
@@ -73,37 +75,6 @@ std::string xml_escape(const std::string& s) {
     }
   }
   return out;
-}
-
-void write_string_attr(hid_t obj, const char* name, const std::string& value,
-                       const std::string& where) {
-  const std::string what = "writing attribute '" + std::string(name) + "' of " + where;
-  h5::Type type(h5::check_id(H5Tcopy(H5T_C_S1), what));
-  h5::check(H5Tset_size(type.get(), H5T_VARIABLE), what);
-  h5::check(H5Tset_cset(type.get(), H5T_CSET_UTF8), what);
-  const htri_t exists = H5Aexists(obj, name);
-  h5::check(exists, what);
-  if (exists > 0)
-    h5::check(H5Adelete(obj, name), what);
-  h5::Space space(h5::check_id(H5Screate(H5S_SCALAR), what));
-  h5::Attribute attr(
-      h5::check_id(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), what));
-  const char* text = value.c_str();
-  h5::check(H5Awrite(attr.get(), type.get(), &text), what);
-}
-
-template <typename T>
-void write_scalar_attr(hid_t obj, const char* name, hid_t file_type, hid_t mem_type, T value,
-                       const std::string& where) {
-  const std::string what = "writing attribute '" + std::string(name) + "' of " + where;
-  const htri_t exists = H5Aexists(obj, name);
-  h5::check(exists, what);
-  if (exists > 0)
-    h5::check(H5Adelete(obj, name), what);
-  h5::Space space(h5::check_id(H5Screate(H5S_SCALAR), what));
-  h5::Attribute attr(
-      h5::check_id(H5Acreate2(obj, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), what));
-  h5::check(H5Awrite(attr.get(), mem_type, &value), what);
 }
 
 void describe(hid_t ds, const char* units, const char* description, const std::string& where) {
