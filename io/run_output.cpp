@@ -19,6 +19,7 @@
 #include <Eigen/Geometry>
 
 #include "io/h5_handle.hpp"
+#include "io/xdmf_text.hpp"
 
 #ifndef KELP_VERSION
 #define KELP_VERSION "0.1.0"
@@ -72,32 +73,6 @@ std::string format_double(double v) {
   return std::string(buf, res.ptr);
 }
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 // Stem names become HDF5 group names, file names and XDMF paths, so they must be plain.
 void validate_stem_name(const std::string& name) {

@@ -15,6 +15,7 @@
 #include <system_error>
 
 #include "io/h5_handle.hpp"
+#include "io/xdmf_text.hpp"
 
 #ifndef KELP_VERSION
 #define KELP_VERSION "0.1.0"
@@ -54,28 +55,6 @@ std::string format_double(double v) {
   return std::string(buf, res.ptr);
 }
 
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 void describe(hid_t ds, const char* units, const char* description, const std::string& where) {
   write_string_attr(ds, "units", units, where);

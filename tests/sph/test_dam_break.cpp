@@ -10,35 +10,12 @@
 #include <vector>
 
 #include "cases.hpp"
+#include "reference_data.hpp"
 
 namespace kelp::sph {
 namespace {
 
-struct Series {
-  std::string source;
-  std::vector<Real> t, z;
-};
-
-// Reads "a,b" rows after the source line and the column header.
-Series read_csv(const std::string& name, Real t_scale, Real z_scale) {
-  std::ifstream in(std::string(KELP_SPH_TEST_DATA) + "/" + name);
-  Series s;
-  if (!in)
-    return s;
-  std::getline(in, s.source);
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream row(line);
-    Real a, b;
-    if (row >> a >> b) {
-      s.t.push_back(a * t_scale);
-      s.z.push_back(b * z_scale);
-    }
-  }
-  return s;
-}
+using Series = test::ReferenceSeries;
 
 Real front(const ParticleSet<2>& p, Real dp) {
   Real x = 0;
@@ -53,8 +30,9 @@ TEST(SphDamBreak, SurgeFrontMatchesExperiments) {
   const Real width = 0.25, dp = width / 25, g = 9.81;
   const Real tscale = std::sqrt(2 * g / width);
   // Martin & Moyce: T, Z already dimensionless. Koshizuka & Oka: t [s], x [m] for L = 1 m.
-  const Series mm = read_csv("martin_moyce1952_surge_lethe.csv", 1, 1);
-  const Series ko = read_csv("koshizuka_oka1996_dam_tip_L1m.csv", std::sqrt(2 * g / 1.0), 1);
+  const Series mm = test::read_reference_csv("martin_moyce1952_surge_lethe.csv", 1, 1);
+  const Series ko =
+      test::read_reference_csv("koshizuka_oka1996_dam_tip_L1m.csv", std::sqrt(2 * g / 1.0), 1);
   ASSERT_FALSE(mm.t.empty());
   ASSERT_FALSE(ko.t.empty());
   EXPECT_NE(mm.source.find("Martin & Moyce"), std::string::npos);
@@ -71,10 +49,10 @@ TEST(SphDamBreak, SurgeFrontMatchesExperiments) {
       for (std::size_t k = 1; k < s.t.size(); ++k) {
         if (s.t[k] >= tt) {
           const Real a = (tt - s.t[k - 1]) / (s.t[k] - s.t[k - 1]);
-          return s.z[k - 1] + a * (s.z[k] - s.z[k - 1]);
+          return s.v[k - 1] + a * (s.v[k] - s.v[k - 1]);
         }
       }
-      return s.z.back();
+      return s.v.back();
     };
     const Real zm = interp(mm);
     const bool in_ko = tt >= ko.t.front();

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cases.hpp"
+#include "reference_data.hpp"
 #include "sph/gauges.hpp"
 
 namespace kelp::sph {
@@ -22,31 +23,7 @@ namespace {
 
 constexpr Real kGravity = 9.81;  // [m/s^2]
 
-struct Series {
-  std::string source;
-  std::vector<Real> t, v;
-};
-
-// Reads "a,b" rows after the source line and the column header.
-Series read_csv(const std::string& name) {
-  std::ifstream in(std::string(KELP_SPH_TEST_DATA) + "/" + name);
-  Series s;
-  if (!in)
-    return s;
-  std::getline(in, s.source);
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream row(line);
-    Real a, b;
-    if (row >> a >> b) {
-      s.t.push_back(a);
-      s.v.push_back(b);
-    }
-  }
-  return s;
-}
+using Series = test::ReferenceSeries;
 
 // Linear interpolation of s at t (clamped to the ends); s.t ascending.
 Real interp(const Series& s, Real t) {
@@ -104,9 +81,9 @@ Simulation<2> lobovsky(Real dp) {
 }
 
 TEST(SphLobovskyValidation, WaterLevelsAndWallPressure) {
-  const Series h3 = read_csv("lobovsky2014_waterlevel_H3.csv");
-  const Series h4 = read_csv("lobovsky2014_waterlevel_H4.csv");
-  const Series pw = read_csv("lobovsky2014_pressure_file5.csv");
+  const Series h3 = test::read_reference_csv("lobovsky2014_waterlevel_H3.csv");
+  const Series h4 = test::read_reference_csv("lobovsky2014_waterlevel_H4.csv");
+  const Series pw = test::read_reference_csv("lobovsky2014_pressure_file5.csv");
   ASSERT_FALSE(h3.t.empty());
   ASSERT_FALSE(h4.t.empty());
   ASSERT_FALSE(pw.t.empty());

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cases.hpp"
+#include "reference_data.hpp"
 #include "sph/mdbc.hpp"
 
 namespace kelp::sph {
@@ -337,35 +338,14 @@ TEST(SphMdbc, StillWaterHydrostaticUpToTheWalls) {
 
 // --- Dam break ----------------------------------------------------------------------------
 
-struct Series {
-  std::vector<Real> t, z;
-};
-
-// Reads "a,b" rows after the source line and the column header (tests/data/sph).
-Series read_csv(const std::string& name, Real t_scale) {
-  std::ifstream in(std::string(KELP_SPH_TEST_DATA) + "/" + name);
-  Series s;
-  std::string line;
-  std::getline(in, line);
-  std::getline(in, line);
-  while (std::getline(in, line)) {
-    std::replace(line.begin(), line.end(), ',', ' ');
-    std::istringstream row(line);
-    Real a, b;
-    if (row >> a >> b) {
-      s.t.push_back(a * t_scale);
-      s.z.push_back(b);
-    }
-  }
-  return s;
-}
+using Series = test::ReferenceSeries;
 
 Real interpolate(const Series& s, Real t) {
   for (std::size_t k = 1; k < s.t.size(); ++k) {
     if (s.t[k] >= t)
-      return s.z[k - 1] + (t - s.t[k - 1]) / (s.t[k] - s.t[k - 1]) * (s.z[k] - s.z[k - 1]);
+      return s.v[k - 1] + (t - s.t[k - 1]) / (s.t[k] - s.t[k - 1]) * (s.v[k] - s.v[k - 1]);
   }
-  return s.z.back();
+  return s.v.back();
 }
 
 struct SurgeResult {
@@ -425,8 +405,9 @@ SurgeResult run_surge(BoundaryMethod method, Real width, Real dp, const std::vec
 TEST(SphMdbc, DamBreakFrontAndLayerOnTheBed) {
   const Real width = 0.25, dp = width / 20;
   const std::vector<Real> times = {0.5, 1.0, 1.5, 2.0};  // T = t sqrt(2g/L)
-  const Series mm = read_csv("martin_moyce1952_surge_lethe.csv", 1);
-  const Series ko = read_csv("koshizuka_oka1996_dam_tip_L1m.csv", std::sqrt(2 * kG / 1.0));
+  const Series mm = test::read_reference_csv("martin_moyce1952_surge_lethe.csv", 1);
+  const Series ko =
+      test::read_reference_csv("koshizuka_oka1996_dam_tip_L1m.csv", std::sqrt(2 * kG / 1.0));
   ASSERT_FALSE(mm.t.empty());
   ASSERT_FALSE(ko.t.empty());
   const SurgeResult dbc = run_surge(BoundaryMethod::Dbc, width, dp, times);
