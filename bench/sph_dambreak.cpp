@@ -1,7 +1,9 @@
-// Benchmark (not a test): the DualSPHysics 3D dam break built with the kelp_sph API; runs a
-// fixed number of steps with 1 and 2 OpenMP threads and prints throughput figures.
-// Usage: bench_sph_dambreak [dp=0.0085] [steps=10] [cubic|wendland] [verlet|symplectic]
-//                           [default|deterministic] [neighbour_skin=0.1]
+// Benchmark (not a test): an SPH case file (default bench/dambreak3d.xml, DualSPHysics 5.4's 3D
+// dam break) run for a fixed number of steps with 1 and 2 OpenMP threads; prints throughput
+// figures and where one evaluation's time goes.
+// Usage: bench_sph_dambreak [CASE.xml] [steps=10] [--set KEY=VALUE ...]
+//   e.g. --set fluid.kernel=wendland --set fluid.scheme=symplectic
+//        --set fluid.deterministic=true --set fluid.neighbour_skin=0 --set fluid.dp=0.012
 #include <omp.h>
 
 #include <algorithm>
@@ -10,59 +12,57 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <exception>
 #include <string>
+#include <vector>
 
-#include "sph/geometry.hpp"
+#include "casefile/parser.hpp"
 #include "sph/guards.hpp"
 #include "sph/interaction.hpp"
+#include "sph/scene.hpp"
 #include "sph/simulation.hpp"
 #include "sph/time_step.hpp"
 
 using namespace kelp::sph;
 
-namespace {
-
-// Tank 1.6 x 0.67 x 0.4 m, water 0.4 x 0.67 x 0.3 m at the origin, obstacle 0.12 x 0.12 x
-// 0.45 m at (0.9, 0.24, 0) (DualSPHysics examples/main/01_DamBreak geometry).
-ParticleSet<3> build(Real dp, Real rho0) {
-  ParticleSet<3> p;
-  add_box<3>(p, ParticleKind::Fluid, {Vec<3>(0, 0, 0), Vec<3>(0.4, 0.67, 0.3)}, dp, rho0);
-  add_tank<3>(p, {Vec<3>(0, 0, 0), Vec<3>(1.6, 0.67, 0.4)}, dp, rho0, 3);
-  add_box<3>(p, ParticleKind::FixedBoundary, {Vec<3>(0.9, 0.24, 0), Vec<3>(1.02, 0.36, 0.45)}, dp,
-             rho0);
-  return p;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
-  const Real dp = argc > 1 ? std::atof(argv[1]) : 0.0085;
-  const int steps = argc > 2 ? std::atoi(argv[2]) : 10;
-  FluidOptions<3> opt;
-  opt.dp = dp;
-  opt.h_swl = 0.3;
-  opt.alpha = 0.1;  // artificial viscosity of the DualSPHysics 5.4 example (bench/dambreak3d.xml)
-  opt.kernel =
-      (argc > 3 && std::strcmp(argv[3], "wendland") == 0) ? Kernel::Wendland : Kernel::CubicSpline;
-  opt.scheme = (argc > 4 && std::strcmp(argv[4], "symplectic") == 0) ? TimeScheme::Symplectic
-                                                                     : TimeScheme::Verlet;
-  opt.deterministic = argc > 5 && std::strcmp(argv[5], "deterministic") == 0;
-  if (argc > 6)
-    opt.neighbour_skin = std::atof(argv[6]);
-  if (!(dp > 0) || steps < 1 || !(opt.neighbour_skin >= 0 && opt.neighbour_skin <= 1)) {
-    std::fprintf(stderr,
-                 "usage: %s [dp>0] [steps>=1] [cubic|wendland] [verlet|symplectic] "
-                 "[default|deterministic] [neighbour_skin in [0, 1]]\n",
-                 argv[0]);
+  std::string case_path = KELP_BENCH_DEFAULT_CASE;
+  int steps = 10;
+  std::vector<std::string> overrides;
+  int positional = 0;
+  for (int a = 1; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--set") == 0 && a + 1 < argc) {
+      overrides.emplace_back(argv[++a]);
+    } else if (positional == 0 && std::strstr(argv[a], ".xml") != nullptr) {
+      case_path = argv[a];
+      ++positional;
+    } else {
+      steps = std::atoi(argv[a]);
+      positional = 2;
+    }
+  }
+  if (steps < 1) {
+    std::fprintf(stderr, "usage: %s [CASE.xml] [steps>=1] [--set KEY=VALUE ...]\n", argv[0]);
     return 1;
   }
-  Domain<3> dom;
-  dom.lo = Vec<3>(-4 * dp, -4 * dp, -4 * dp);
-  dom.hi = Vec<3>(1.6 + 4 * dp, 0.67 + 4 * dp, 1.0);
+  Scene<3> scene;
+  try {
+    const kelp::casefile::CaseSpec spec = kelp::casefile::parse_case_file(case_path, overrides);
+    if (!spec.fluid || spec.fluid->dimension != 3) {
+      std::fprintf(stderr, "%s: the benchmark needs a 3D <fluid> case\n", case_path.c_str());
+      return 1;
+    }
+    scene = build_scene<3>(*spec.fluid);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+  const FluidOptions<3>& opt = scene.options;
+  const Domain<3>& dom = scene.domain;
   std::printf(
-      "kelp SPH 3D dam break: dp = %g m, kernel %s, scheme %s, %d steps, %s pass, neighbour "
+      "kelp SPH benchmark %s: dp = %g m, kernel %s, scheme %s, %d steps, %s pass, neighbour "
       "skin %g (x 2h)\n",
-      dp, to_string(opt.kernel), to_string(opt.scheme), steps,
+      case_path.c_str(), opt.dp, to_string(opt.kernel), to_string(opt.scheme), steps,
       opt.deterministic ? "deterministic" : "default (pair-once)", opt.neighbour_skin);
   const int max_threads = omp_get_max_threads();
   for (int threads : {1, 2}) {
@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
       break;
     omp_set_num_threads(threads);
     auto t_build = std::chrono::steady_clock::now();
-    Simulation<3> sim(build(dp, opt.rho0), opt, dom);
+    Simulation<3> sim(scene.particles, opt, dom);
     const std::size_t n = sim.particles().size();
     const std::size_t nf = sim.particles().count(ParticleKind::Fluid);
     sim.step();  // warm-up (first touch, allocations), not timed

@@ -890,6 +890,7 @@ sph::FluidSceneSpec build_fluid(const Node& n, const std::string& file) {
       word("viscosity") == "laminar" ? sph::Viscosity::Laminar : sph::Viscosity::Artificial;
   f.alpha = real("alpha");
   f.nu = real("nu");
+  f.turbulence = word("turbulence") == "sps" ? sph::Turbulence::Sps : sph::Turbulence::None;
   const std::string diffusion = word("diffusion");
   f.diffusion = diffusion == "molteni" ? sph::DensityDiffusion::Molteni
                 : diffusion == "none"  ? sph::DensityDiffusion::None
@@ -985,6 +986,9 @@ sph::FluidSceneSpec build_fluid(const Node& n, const std::string& file) {
       w.x = real_at(*c, "x");
       w.layers = static_cast<int>(int_at(*c, "layers"));
       w.record_interval = real_at(*c, "record_interval");
+      w.active_absorption = str_at(*c, "absorption") == "active";
+      w.absorption_offset = optional_real<double>(*c, "absorption_offset");
+      w.absorption_drift_time = real_at(*c, "absorption_drift_time");
       w.line = c->line;
       f.wavemaker = w;
     } else if (tag == "damping_zone") {

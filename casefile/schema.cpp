@@ -198,6 +198,12 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
                    format_real(o.alpha)),
       with_default(real("nu", "m^2/s", at_least(0.0), "Kinematic viscosity (laminar)."),
                    format_real(o.nu)),
+      with_default(word("turbulence", {"none", "sps"},
+                        "sps: sub-particle-scale turbulence (Dalrymple & Rogers 2006, "
+                        "DualSPHysics' Laminar+SPS): an eddy viscosity (0.12 dp)^2 times the "
+                        "strain-rate magnitude and the SPS stress, added to the chosen viscosity "
+                        "(usually laminar; docs/SPH.md); none: off."),
+                   o.turbulence == sph::Turbulence::Sps ? "sps" : "none"),
       with_default(word("diffusion", {"fourtakas", "molteni", "none"},
                         "Density diffusion: Fourtakas et al. 2019 (hydrostatic-corrected), "
                         "Molteni & Colagrossi 2009, or none."),
@@ -218,7 +224,8 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
                         "2007); mdbc, modified DBC (English et al. 2022): each boundary "
                         "particle takes the first-order corrected density of the fluid at its "
                         "ghost node mirrored across the wall surface of its <tank>, "
-                        "<boundary_box> or <boundary_cylinder> (docs/SPH.md)."),
+                        "<boundary_box> or <boundary_cylinder>, or across the front face of "
+                        "the <wavemaker> paddle (docs/SPH.md)."),
                    "dbc"),
       with_default(word("deterministic", {"true", "false"},
                         "true: every particle sums its own pairs in a fixed order, bitwise "
@@ -395,7 +402,9 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
       "transfer (1st order). r: a half-cosine ramp over ramp_periods (peak) periods. The tank "
       "must leave room behind the paddle for its largest excursion. The paddle motion and the "
       "fluid's force on it are written to paddle.csv. Ursell-number and breaking (Miche) "
-      "warnings are printed by kelp info and kelp run. boundary=\"dbc\" only.";
+      "warnings are printed by kelp info and kelp run. With boundary=\"mdbc\" the paddle's "
+      "particles within 2h of its face mirror across the face (ghost offsets that move with "
+      "the paddle).";
   wm.attrs = {
       with_default(word("type", {"piston"}, "Paddle type."), "piston"),
       with_default(word("wave", {"regular", "jonswap"},
@@ -428,8 +437,23 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
       with_default(real("record_interval", "s", at_least(0.0),
                         "Time between paddle.csv samples; 0: every step."),
                    format_real(wave_defaults.record_interval)),
+      with_default(
+          word("absorption", {"none", "active"},
+               "active: active wave absorption at the paddle (AWAS type, linear long-wave "
+               "theory): the paddle velocity gets -sqrt(g/h) (eta - eta_target), eta read by an "
+               "elevation gauge absorption_offset in front of the moving face (docs/WAVES.md)."),
+          "none"),
+      real("absorption_offset", "m", greater_than(0.0),
+           "Distance of the absorption gauge in front of the paddle face. Absent: 2h + dp "
+           "(elevation gauges read low within 2h of a wall)."),
+      with_default(real("absorption_drift_time", "s", greater_than(0.0),
+                        "Relaxation time of the absorption's correction displacement (keeps "
+                        "the paddle from drifting)."),
+                   format_real(wave_defaults.absorption_drift_time)),
   };
   wm.rules = {
+      RuleDef{K::OnlyWhenWord, "absorption_offset", "absorption", "active", ""},
+      RuleDef{K::OnlyWhenWord, "absorption_drift_time", "absorption", "active", ""},
       RuleDef{K::OnlyWhenWord, "order", "wave", "regular", ""},
       RuleDef{K::OnlyWhenWord, "height", "wave", "regular", ""},
       RuleDef{K::OnlyWhenWord, "period", "wave", "regular", ""},

@@ -51,6 +51,54 @@ void ArtificialAddedMass::add_to(double, const mb::ChainModel&,
                                  std::vector<mb::Wrench>& out) const {
   for (std::size_t j = 0; j < mass_.size(); ++j)
     out[j].force += mass_[j] * (transverse_projector(bodies[j]) * predicted_[j]);
+  for (std::size_t j = 0; j < rotational_.size() && j < bodies.size(); ++j) {
+    const Eigen::Matrix3d& R = bodies[j].rotation;
+    out[j].torque += R * rotational_[j].cwiseProduct(R.transpose() * predicted_angular_[j]);
+  }
+}
+
+void ArtificialAddedMass::set_rotational_inertia(std::vector<Eigen::Vector3d> inertia) {
+  if (!inertia.empty() && inertia.size() != mass_.size())
+    throw std::invalid_argument("artificial added mass: one rotational inertia per segment needed");
+  for (const auto& i : inertia) {
+    if (!i.allFinite() || (i.array() < 0.0).any())
+      throw std::invalid_argument("artificial added mass: rotational inertia must be finite, >= 0");
+  }
+  rotational_ = std::move(inertia);
+  predicted_angular_.assign(rotational_.size(), Eigen::Vector3d::Zero());
+}
+
+void ArtificialAddedMass::filter_angular_accelerations(const std::vector<Eigen::Vector3d>& alpha,
+                                                       double dt, double tau) {
+  if (!(dt > 0.0) || !(tau >= 0.0))
+    throw std::invalid_argument("artificial added mass: filter needs dt > 0 and tau >= 0");
+  const double weight = dt / (tau + dt);
+  for (std::size_t j = 0; j < predicted_angular_.size() && j < alpha.size(); ++j) {
+    if (!alpha[j].allFinite())
+      throw std::invalid_argument("artificial added mass: non-finite angular acceleration");
+    predicted_angular_[j] += weight * (alpha[j] - predicted_angular_[j]);
+  }
+}
+
+std::vector<Eigen::Vector3d> envelope_rotational_inertia(const mb::ChainModel& model,
+                                                         double coefficient, double rho0,
+                                                         double section_area,
+                                                         double envelope_diameter) {
+  const double r = 0.5 * envelope_diameter;
+  std::vector<Eigen::Vector3d> out;
+  for (const mb::Segment& s : model.segments) {
+    const double m = coefficient * rho0 * section_area * s.length;
+    const double transverse = m * (s.length * s.length / 12.0 + r * r / 4.0);
+    out.emplace_back(transverse, transverse, 0.5 * m * r * r);
+  }
+  return out;
+}
+
+void add_rotational_inertia(mb::ChainModel& model, const std::vector<Eigen::Vector3d>& inertia) {
+  if (inertia.size() != model.segments.size())
+    throw std::invalid_argument("add_rotational_inertia: one inertia per segment needed");
+  for (std::size_t j = 0; j < inertia.size(); ++j)
+    model.segments[j].inertia += inertia[j];
 }
 
 void ArtificialAddedMass::add_added_mass(double, const mb::ChainModel&,

@@ -8,7 +8,10 @@
 // of the fluid's pressure like fluid particles, but the segment weighs less than one fluid
 // particle, so its acoustic frequency exceeds the fluid's CFL limit (docs/COUPLING.md).
 // An unfiltered a* (the previous step's) destabilises it again (delayed feedback of gain
-// M_a/(m + M_a) ~ 1).
+// M_a/(m + M_a) ~ 1); the filter's lag is itself a negative damping M_a w^2 tau/(1 + w^2 tau^2)
+// that the fluid's dissipation must beat (tau = 0.05 s for light, stiff and coarse stems).
+// The rocking of the segments needs the same for their rotation: a rotational added inertia
+// I_a in the model's segment inertia, compensated by I_a alpha* (docs/COUPLING.md).
 #pragma once
 
 #include <vector>
@@ -32,6 +35,15 @@ class ArtificialAddedMass : public mb::Load {
   void add_added_mass(double time, const mb::ChainModel& model,
                       const std::vector<mb::BodyKinematics>& bodies,
                       std::vector<Eigen::Matrix3d>& translational) const override;
+  // Rotational added inertia: I_a[j] (principal moments about the body axes of segment j,
+  // [kg m^2]) must also have been added to the chain model's segment inertia (so that the chain
+  // integrates (I + I_a) w' = tau_fluid + I_a alpha*); this load supplies I_a alpha*, with
+  // alpha* the filtered angular acceleration (filter_angular_accelerations). Empty: none.
+  void set_rotational_inertia(std::vector<Eigen::Vector3d> inertia);
+  const std::vector<Eigen::Vector3d>& rotational_inertia() const { return rotational_; }
+  // Folds one coupled step's mean angular accelerations (world) into alpha*, as for a*.
+  void filter_angular_accelerations(const std::vector<Eigen::Vector3d>& alpha, double dt,
+                                    double tau);
   // a* per segment [m/s^2], world frame, held until set again.
   void set_predicted_accelerations(const std::vector<Eigen::Vector3d>& a);
   // Folds one coupled step's mean accelerations into a*: a* += dt/(tau + dt) (a - a*).
@@ -42,6 +54,18 @@ class ArtificialAddedMass : public mb::Load {
  private:
   std::vector<double> mass_;
   std::vector<Eigen::Vector3d> predicted_;
+  std::vector<Eigen::Vector3d> rotational_;         // body-frame principal I_a [kg m^2]
+  std::vector<Eigen::Vector3d> predicted_angular_;  // alpha* [1/s^2], world
 };
+
+// Rotational added inertia of each segment's envelope: I_a = C rho0 A l (l^2/12 + R^2/4) about
+// the transverse body axes and C rho0 A l R^2/2 about the axis (a solid cylinder of the fluid
+// the envelope displaces, A its realised section, R = envelope diameter / 2).
+std::vector<Eigen::Vector3d> envelope_rotational_inertia(const mb::ChainModel& model,
+                                                         double coefficient, double rho0,
+                                                         double section_area,
+                                                         double envelope_diameter);
+// Adds I_a to the model's segment inertias (before the chain is built from it).
+void add_rotational_inertia(mb::ChainModel& model, const std::vector<Eigen::Vector3d>& inertia);
 
 }  // namespace kelp::coupling

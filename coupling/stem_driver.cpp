@@ -1,10 +1,20 @@
 // StemDriver: fluid force -> segment wrenches -> chain advance -> rigid particle motion.
 #include "coupling/stem_driver.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include <Eigen/Geometry>
+
+#include "sph/mdbc.hpp"
+
+#include "multibody/rotation.hpp"
 
 namespace kelp::coupling {
 
@@ -14,6 +24,24 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 }  // namespace
+
+Eigen::Vector3d clamp_moment(const mb::ChainModel& model, const mb::ChainState& state) {
+  if (model.joints.empty() || state.orientation.empty())
+    return Eigen::Vector3d::Zero();
+  const mb::Joint& clamp = model.joints.front();
+  const Eigen::Matrix3d Rp = model.ground_orientation.toRotationMatrix();
+  const Eigen::Matrix3d Rc =
+      state.orientation[static_cast<std::size_t>(clamp.child)].normalized().toRotationMatrix();
+  const Eigen::Matrix3d deviation =
+      Rp.transpose() * Rc * clamp.rest_relative.toRotationMatrix().transpose();
+  const Eigen::Vector3d theta = mb::rotation_vector(Eigen::Quaterniond(deviation));
+  Eigen::Vector3d moment =
+      mb::inverse_left_jacobian(theta).transpose() * clamp.stiffness.cwiseProduct(theta);
+  const Eigen::Vector3d rate =
+      Rp.transpose() * state.angular_velocity[static_cast<std::size_t>(clamp.child)];
+  moment += clamp.damping.cwiseProduct(rate);
+  return -(Rp * moment);
+}
 
 StemDriver::StemDriver(std::shared_ptr<mb::ChainSystem> chain, StemGeometry geometry,
                        std::int64_t first_id, int group, sph::TimeScheme scheme,
@@ -69,7 +97,42 @@ void StemDriver::place(const mb::ChainState& state, sph::ParticleSet<3>& p) cons
     const StemParticle& q = geometry_.particles[static_cast<std::size_t>(local)];
     p.pos[i] = world_position(state, q);
     p.vel[i] = world_velocity(state, q);
+    if (!ghost_body_.empty())
+      p.ghost[i] =
+          state.orientation[q.segment].normalized() * ghost_body_[static_cast<std::size_t>(local)];
   }
+}
+
+std::size_t StemDriver::enable_mdbc_ghosts(double max_depth, sph::ParticleSet<3>& p) {
+  if (!(max_depth > 0.0)) {
+    throw std::invalid_argument("StemDriver::enable_mdbc_ghosts: max_depth = " +
+                                std::to_string(max_depth) + " m; allowed: > 0 (e.g. 2h)");
+  }
+  const mb::ChainModel& model = chain_->model();
+  // Axial coordinate of each segment's centre from the base (the body frame's origin).
+  std::vector<double> centre(static_cast<std::size_t>(model.size()), 0.0);
+  double start = 0.0;
+  for (int j = 0; j < model.size(); ++j) {
+    centre[static_cast<std::size_t>(j)] = start + 0.5 * model.segments[j].length;
+    start += model.segments[j].length;
+  }
+  // The stem's solid in its straight frame: axis z through the origin, base at 0, tip at L.
+  const sph::SolidShape<3> stem =
+      sph::solid_cylinder<3>(sph::Vec<3>::Zero(), 2, 0.5 * geometry_.diameter,
+                             -std::numeric_limits<double>::infinity(), geometry_.length);
+  const double fd_step = 1e-4 * geometry_.length / geometry_.layers;
+  ghost_body_.assign(geometry_.particles.size(), Eigen::Vector3d::Zero());
+  std::size_t given = 0;
+  for (std::size_t k = 0; k < geometry_.particles.size(); ++k) {
+    const StemParticle& q = geometry_.particles[k];
+    const Eigen::Vector3d straight =
+        q.body + Eigen::Vector3d(0.0, 0.0, centre[static_cast<std::size_t>(q.segment)]);
+    ghost_body_[k] = sph::ghost_offset<3>(stem, straight, fd_step, max_depth);
+    if (ghost_body_[k].squaredNorm() > 0.0)
+      ++given;
+  }
+  place(placed_, p);
+  return given;
 }
 
 void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::ParticleSet<3>& p) {
@@ -117,6 +180,11 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
       for (std::size_t j = 0; j < a.size(); ++j)
         a[j] = (after.velocity[j] - before.velocity[j]) / dt;
       added_mass_->filter_accelerations(a, dt, added_mass_filter_time_);
+      if (!added_mass_->rotational_inertia().empty()) {
+        for (std::size_t j = 0; j < a.size(); ++j)
+          a[j] = (after.angular_velocity[j] - before.angular_velocity[j]) / dt;
+        added_mass_->filter_angular_accelerations(a, dt, added_mass_filter_time_);
+      }
     }
     impulse_ += dt * force_sum_;
     work_ += work;
@@ -131,12 +199,73 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
       }
       rec.power = power_;
       rec.work = work;
+      rec.base_force = chain_->base_reaction_force();
+      rec.base_moment = clamp_moment(chain_->model(), after);
       records_.push_back(rec);
     }
     placed_ = after;
+    place(placed_, p);
+    exchange_seconds_ += seconds_since(t_start) - chain_time;
+    check_growth(t);
+    return;
   }
   place(placed_, p);
   exchange_seconds_ += seconds_since(t_start) - chain_time;
+}
+
+void StemDriver::check_growth(double t) {
+  if (!guard.enabled)
+    return;
+  const double energy = chain_->kinetic_energy() + chain_->elastic_energy();
+  if (guard_window_energy_ < 0.0) {
+    guard_window_start_ = t;
+    guard_window_energy_ = energy;
+    return;
+  }
+  if (t - guard_window_start_ < guard.window)
+    return;
+  const mb::ChainModel& model = chain_->model();
+  const double floor = 0.5 * model.total_mass() * guard.floor_speed * guard.floor_speed;
+  const bool growing =
+      guard_window_energy_ > floor && energy >= guard.growth_per_window * guard_window_energy_;
+  if (growing)
+    guard_growing_.emplace_back(guard_window_start_, guard_window_energy_);
+  else
+    guard_growing_.clear();
+  guard_window_start_ = t;
+  guard_window_energy_ = energy;
+  if (static_cast<int>(guard_growing_.size()) < guard.windows)
+    return;
+
+  const auto [t_first, e_first] = guard_growing_.front();
+  const double rate = std::log(energy / e_first) / (t - t_first);
+  const Eigen::Vector3d tip = chain_->tip();
+  const mb::ChainState s = chain_->state();
+  double top_speed = 0.0;
+  for (const Eigen::Vector3d& v : s.velocity)
+    top_speed = std::max(top_speed, v.norm());
+  double segment_mass = model.segments.front().mass;
+  double added = 0.0;
+  if (added_mass_ && !added_mass_->transverse_mass().empty())
+    added = added_mass_->transverse_mass().front();
+  std::ostringstream m;
+  m << std::setprecision(3) << "stem '" << model.rod.name << "' unstable at t = " << t
+    << " s: its kinetic + elastic energy grew " << energy / e_first << "-fold in " << t - t_first
+    << " s (from " << e_first << " J at t = " << t_first << " s to " << energy
+    << " J; sustained growth rate " << rate << " 1/s, over " << guard_growing_.size()
+    << " windows of " << guard.window << " s each growing >= " << guard.growth_per_window
+    << "x), faster than the case's forcing can drive it; tip at (" << tip.x() << ", " << tip.y()
+    << ", " << tip.z() << ") m, fastest segment " << top_speed
+    << " m/s. Likely cause: the explicit fluid-stem exchange (added-mass instability): a segment"
+    << " weighs " << segment_mass << " kg against the " << added
+    << " kg of artificial added mass of the fluid its envelope (diameter " << geometry_.diameter
+    << " m) displaces, with an added-mass filter of " << added_mass_filter_time_
+    << " s. Remedies: a longer added-mass filter (<coupling filter_time>, 0.05 s held the"
+       " light, stiff and coarse stems of docs/COUPLING.md), artificial viscosity in the fluid"
+       " (viscosity=\"artificial\"; the laminar viscosity leaves the particle-scale motion"
+       " undamped), or a finer dp (a smaller envelope: a heavier stem for the fluid it"
+       " displaces)";
+  throw CouplingInstabilityError(m.str(), t);
 }
 
 }  // namespace kelp::coupling

@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -39,7 +41,40 @@ struct CouplingRecord {
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();  // [N m] about the base (clamp point)
   double power = 0.0;  // [W] sum F_i . v_i over the particles at the evaluation
   double work = 0.0;   // [J] work of the held wrenches over this advance (segment motion)
+  // The clamp's reaction on the stem at the end of the advance: force (the base joint's
+  // multiplier, mb::ChainSystem::base_reaction_force) [N] and moment about the base (the clamp
+  // spring-damper's torque on segment 0, clamp_moment) [N m].
+  Eigen::Vector3d base_force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d base_moment = Eigen::Vector3d::Zero();
 };
+
+// Stability guard of one coupled stem: the run stops when the stem's kinetic + elastic energy
+// grows by at least `growth_per_window` in each of `windows` consecutive windows of `window`
+// seconds (a sustained exponential growth of rate >= ln(growth_per_window) / window, 20 1/s by
+// default) while above the energy of the whole stem moving at `floor_speed`. The forcing of a
+// case (waves of period ~1 s, a stem set swinging) cannot grow the energy that fast for that
+// long; the partitioned exchange's instabilities do (docs/COUPLING.md, "Stability guard").
+struct StemGuardOptions {
+  bool enabled = true;
+  double window = 0.02;            // [s]
+  double growth_per_window = 1.5;  // [-] energy ratio across one window
+  int windows = 4;                 // consecutive growing windows that stop the run
+  double floor_speed = 1e-3;       // [m/s] energies below 1/2 m_stem floor_speed^2 are ignored
+};
+
+// Thrown by StemDriver when its guard trips: the stem, the time, the energy growth, the likely
+// cause and the remedies in the message. An mb::IntegrationError, so that a run stops as on a
+// failure of the stem's integrator (status "failed: coupled stem: ...", exit code 3).
+class CouplingInstabilityError : public mb::IntegrationError {
+ public:
+  CouplingInstabilityError(const std::string& message, double time)
+      : mb::IntegrationError(message, time, 0) {}
+};
+
+// Moment the clamp (joint 0: ground to segment 0) exerts on the stem about the base point [N m],
+// world frame: its rotational spring-damper's torque on segment 0, as the chain's residual
+// computes it (the joint's reaction force acts at the base point, so it adds no moment there).
+Eigen::Vector3d clamp_moment(const mb::ChainModel& model, const mb::ChainState& state);
 
 class StemDriver : public sph::BoundaryDriver<3> {
  public:
@@ -70,10 +105,25 @@ class StemDriver : public sph::BoundaryDriver<3> {
     added_mass_ = std::move(load);
     added_mass_filter_time_ = filter_time;
   }
+  // mDBC for the stem (sph/mdbc.hpp): every stem particle within `max_depth` [m] of the stem's
+  // surface (pass 2h) gets the ghost offset of its mirror image across that surface, the
+  // cylinder of diameter geometry().diameter around the axis from below the bed (unbounded:
+  // no mirror across the base, which stands on the bed) to the tip face at the length. The
+  // offset is kept in the segment's body frame (taken in the straight stem, whose body frames
+  // are parallel) and rotated with the segment wherever the particles are placed, so the
+  // ghost node follows a bending stem. Also sets p.ghost of the stem's particles in the
+  // current placement: call it on the particles before the Simulation takes them, so that
+  // the first evaluation has the offsets. Returns the number of particles given an offset.
+  std::size_t enable_mdbc_ghosts(double max_depth, sph::ParticleSet<3>& p);
+  bool mdbc_ghosts() const { return !ghost_body_.empty(); }
+  // The stability guard (StemGuardOptions); set before the run.
+  StemGuardOptions guard;
 
  private:
   void sum_wrenches(const sph::Rates<3>& latest, const sph::ParticleSet<3>& p);
   void place(const mb::ChainState& state, sph::ParticleSet<3>& p) const;
+  // Feeds the guard the energy after an advance to t; throws CouplingInstabilityError.
+  void check_growth(double t);
 
   std::shared_ptr<mb::ChainSystem> chain_;
   StemGeometry geometry_;
@@ -93,6 +143,12 @@ class StemDriver : public sph::BoundaryDriver<3> {
   std::vector<CouplingRecord> records_;
   std::shared_ptr<ArtificialAddedMass> added_mass_;
   double added_mass_filter_time_ = 0.0;
+  std::vector<Eigen::Vector3d> ghost_body_;  // per geometry particle, body frame (mDBC), or empty
+  // Guard state: energy and time at the start of the current window, and the energies at the
+  // starts of the consecutive growing windows so far (the oldest first).
+  double guard_window_start_ = 0.0;
+  double guard_window_energy_ = -1.0;
+  std::vector<std::pair<double, double>> guard_growing_;  // (time, energy)
 };
 
 }  // namespace kelp::coupling

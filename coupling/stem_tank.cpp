@@ -47,7 +47,7 @@ StemTank make_stem_tank(StemTankSpec spec) {
 
   StemTank tank;
   tank.g = g;
-  const mb::ChainModel model = mb::discretise(spec.rod);
+  mb::ChainModel model = mb::discretise(spec.rod);
   mb::ChainState rest = mb::rest_state(model);
   if (spec.initial_tip_speed != 0.0)
     mb::set_first_mode_velocity(model, spec.initial_tip_speed, Eigen::Vector3d::UnitX(), rest);
@@ -83,6 +83,12 @@ StemTank make_stem_tank(StemTankSpec spec) {
   dom.lo = Vec<3>(-w - pad, -w - pad, -pad);
   dom.hi = Vec<3>(w + pad, w + pad, 1.5 * spec.depth + pad);
 
+  std::vector<Eigen::Vector3d> rotational;
+  if (spec.added_mass_coefficient > 0.0 && spec.rotational_added_inertia) {
+    rotational = envelope_rotational_inertia(model, spec.added_mass_coefficient, spec.fluid.rho0,
+                                             geometry.section_area(), geometry.diameter);
+    add_rotational_inertia(model, rotational);
+  }
   tank.chain = std::make_shared<mb::ChainSystem>(model, spec.chain);
   tank.chain->add_load(std::make_shared<mb::GravityLoad>(spec.fluid.gravity));
   std::shared_ptr<ArtificialAddedMass> added;
@@ -93,6 +99,7 @@ StemTank make_stem_tank(StemTankSpec spec) {
              model.segments[j].length;
     }
     added = std::make_shared<ArtificialAddedMass>(m);
+    added->set_rotational_inertia(rotational);
     tank.chain->add_load(added);
   }
   tank.chain->start(rest, 0.0);

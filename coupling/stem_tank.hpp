@@ -33,6 +33,9 @@ struct StemTankSpec {
   // (rho0 A_section l), transverse to the segment; 0 switches it off (coupling/added_mass.hpp).
   double added_mass_coefficient = 1.0;
   double added_mass_filter_time = 0.005;  // [s] tau of the a* filter (<< wave period)
+  // Also a rotational added inertia (envelope_rotational_inertia, same coefficient), added to
+  // the segments' inertia and compensated with the filtered angular acceleration.
+  bool rotational_added_inertia = true;
 };
 
 struct StemTank {

@@ -116,7 +116,7 @@ ReflectionSplit goda_suzuki(std::complex<double> z1, double x1, std::complex<dou
   const std::complex<double> det = i1 / i2 - i2 / i1;
   const std::complex<double> inc = (z1 / i2 - z2 / i1) / det;
   const std::complex<double> ref = (i1 * z2 - i2 * z1) / det;
-  return {std::abs(inc), std::abs(ref)};
+  return {std::abs(inc), std::abs(ref), inc, ref};
 }
 
 }  // namespace kelp::hydro

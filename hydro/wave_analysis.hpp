@@ -37,6 +37,7 @@ std::vector<std::complex<double>> harmonic_fit(const std::vector<double>& t,
 struct ReflectionSplit {
   double incident = 0;                                         // |I| [m]
   double reflected = 0;                                        // |R| [m]
+  std::complex<double> incident_z, reflected_z;                // I, R [m]
   double coefficient() const { return reflected / incident; }  // Kr
 };
 ReflectionSplit goda_suzuki(std::complex<double> z1, double x1, std::complex<double> z2, double x2,

@@ -104,6 +104,13 @@ double RegularPistonWavemaker::velocity(double t) const {
          2.0 * r * dr * x2_ * std::sin(2.0 * w * t) + r * r * x2_ * 2.0 * w * std::cos(2.0 * w * t);
 }
 
+double RegularPistonWavemaker::target_elevation(double x, double t) const {
+  const double r = half_cosine_ramp(t, ramp_time_);
+  const double first = 0.5 * wave_.height() * std::cos(wave_.phase(x, t));
+  const double second = order_ == WaveOrder::Second ? wave_.eta(x, t) - first : 0.0;
+  return r * first + r * r * second;
+}
+
 double RegularPistonWavemaker::max_excursion() const {
   double m = 0.0;
   const int n = 720;
@@ -227,6 +234,10 @@ double IrregularPistonWavemaker::velocity(double t) const {
     v += x_amp_[i] * w * std::cos(w * t + sea_.phase(i));
   }
   return dr * x + r * v;
+}
+
+double IrregularPistonWavemaker::target_elevation(double x, double t) const {
+  return half_cosine_ramp(t, ramp_time_) * sea_.eta(x, t);
 }
 
 }  // namespace kelp::hydro

@@ -52,6 +52,10 @@ class PaddleMotion {
   virtual ~PaddleMotion() = default;
   virtual double displacement(double t) const = 0;
   virtual double velocity(double t) const = 0;
+  // The free-surface elevation above still water [m] this motion is designed to generate at
+  // position x (world x along the flume, the paddle at rest at x_paddle) and time t, ramped as
+  // the motion is: what active absorption compares the measured elevation with.
+  virtual double target_elevation(double x, double t) const = 0;
 };
 
 enum class WaveOrder { First, Second };
@@ -70,6 +74,8 @@ class RegularPistonWavemaker : public PaddleMotion {
 
   double displacement(double t) const override;
   double velocity(double t) const override;
+  // r(t) a cos(theta) (+ r(t)^2 times the bound 2nd harmonic for WaveOrder::Second).
+  double target_elevation(double x, double t) const override;
 
   const StokesWave& target() const { return wave_; }
   WaveOrder order() const { return order_; }
@@ -151,6 +157,7 @@ class IrregularPistonWavemaker : public PaddleMotion {
 
   double displacement(double t) const override;
   double velocity(double t) const override;
+  double target_elevation(double x, double t) const override;  // r(t) sea().eta(x, t)
   const JonswapSea& sea() const { return sea_; }
   double ramp_time() const { return ramp_time_; }
 

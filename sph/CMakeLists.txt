@@ -11,6 +11,7 @@ add_library(kelp_sph
   wavemaker_driver.cpp
   wave_flume.cpp
   mdbc.cpp
+  sps.cpp
   gauges.cpp
   scene.cpp
 )
@@ -19,4 +20,4 @@ target_link_libraries(kelp_sph PUBLIC kelp_hydro Eigen3::Eigen OpenMP::OpenMP_CX
 # The interaction loops call sqrt on r^2 >= 0 and select between branch values; without errno
 # handling and with non-trapping math (no effect on results) they vectorise
 # (portable: no instruction-set flags).
-set_source_files_properties(interaction.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+set_source_files_properties(interaction.cpp sps.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

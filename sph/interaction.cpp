@@ -34,8 +34,11 @@
 // level; all threads of a run use the same clone.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(KELP_SPH_NO_CLONES)
 #define KELP_SPH_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+// The pair-term map is inlined into each clone, so it is compiled for the clone's target.
+#define KELP_SPH_INLINE __attribute__((always_inline)) inline
 #else
 #define KELP_SPH_CLONES
+#define KELP_SPH_INLINE inline
 #endif
 
 namespace kelp::sph {
@@ -76,7 +79,8 @@ struct PairBuffer {
 struct PassConstants {
   Real support2, eta2, inv_h, alpha, inv_h2, inv_wdp;
   Real delta_h_c0, alpha_c0_h, inv_gamma, rho0, b, nu;
-  Real rho0_over_b, taylor_c2, taylor_c3;  // Fourtakas: rho0/B, (a-1)/2, (a-2)/3 (a = 1/gamma)
+  Real rho0_over_b;                // Fourtakas: rho0/B
+  pair::HydrostaticSeries series;  // Fourtakas: (1 + x)^(1/gamma) - 1
 };
 
 // The physics of a fluid particle i over its n kept neighbours (loop 3). Cubic, Laminar and
@@ -144,10 +148,11 @@ void fluid_sums(PairBuffer<D>& b, std::size_t n, const PassConstants c, const Ve
     if constexpr (Diff != DensityDiffusion::None) {
       Real rho_h = 0;
       if constexpr (Diff == DensityDiffusion::Fourtakas) {
-        // Taylor branch of pair::hydrostatic_density_difference; |x| >= 0.01 is fixed up in 3b.
+        // Series branch of pair::hydrostatic_density_difference; |x| >= the series limit is
+        // fixed up in 3b.
         const Real g_dot_xji = -(g0 * x0[k] + g1 * x1[k] + (D == 3 ? g2 * xd : 0.0));
         const Real xh = c.rho0_over_b * g_dot_xji;
-        rho_h = c.rho0 * xh * c.inv_gamma * (1.0 + xh * c.taylor_c2 * (1.0 + xh * c.taylor_c3));
+        rho_h = c.rho0 * c.series(xh);
         t_xh[k] = fa[k] > 0 ? xh : 0.0;
       }
       const Real dd = pair::density_diffusion(c.delta_h_c0, rho_i, rho_j, rho_h, m_j * inv_rho_j,
@@ -180,24 +185,25 @@ void fluid_sums(PairBuffer<D>& b, std::size_t n, const PassConstants c, const Ve
   // 3b. sums in neighbour order
   Real drho = 0, visc = 0, a0 = 0, a1 = 0, a2 = 0;
   bool big = false;  // Fourtakas: a hydrostatic argument that needs pow (none in practice)
+#pragma omp simd reduction(max : visc)  // a maximum: the same in any order
+  for (std::size_t k = 0; k < n; ++k)
+    visc = std::max(visc, t_vr[k]);
   for (std::size_t k = 0; k < n; ++k) {
     drho += t_drho[k];
     a0 += t_a0[k];
     a1 += t_a1[k];
     if constexpr (D == 3)
       a2 += t_a2[k];
-    visc = t_vr[k] > visc ? t_vr[k] : visc;
     if constexpr (Diff == DensityDiffusion::Fourtakas)
-      big = big || !(std::abs(t_xh[k]) < 0.01);
+      big = big || !(std::abs(t_xh[k]) < pair::kHydrostaticSeriesLimit);
   }
   if constexpr (Diff == DensityDiffusion::Fourtakas) {
-    if (big) {  // exact pow where the Taylor series is not accurate enough
+    if (big) {  // exact pow where the series is not accurate enough
       for (std::size_t k = 0; k < n; ++k) {
         const Real xh = t_xh[k];
-        if (std::abs(xh) < 0.01)
+        if (std::abs(xh) < pair::kHydrostaticSeriesLimit)
           continue;
-        const Real taylor =
-            c.rho0 * xh * c.inv_gamma * (1.0 + xh * c.taylor_c2 * (1.0 + xh * c.taylor_c3));
+        const Real taylor = c.rho0 * c.series(xh);
         const Real exact = c.rho0 * (std::pow(1.0 + xh, c.inv_gamma) - 1.0);
         const Real q = std::sqrt(b.r2[k]) * c.inv_h;
         Real f;
@@ -298,8 +304,7 @@ PassConstants pass_constants(const FluidModel<D>& model) {
   c.b = model.eos.b;
   c.nu = opt.nu;
   c.rho0_over_b = c.rho0 / c.b;
-  c.taylor_c2 = (c.inv_gamma - 1.0) * 0.5;
-  c.taylor_c3 = (c.inv_gamma - 2.0) / 3.0;
+  c.series = pair::HydrostaticSeries(c.inv_gamma);
   return c;
 }
 
@@ -487,8 +492,8 @@ struct RowParticle {
 // Density diffusion acts in fluid-fluid pairs only. Returns whether a Fourtakas argument
 // needs the exact pow (fixed up by the caller).
 template <int D, bool Cubic, bool Laminar, DensityDiffusion Diff>
-bool pair_once_terms(PairBuffer<D>& b, std::size_t n, const PassConstants c, const Vec<D> g,
-                     const RowParticle s) {
+KELP_SPH_INLINE bool pair_once_terms(PairBuffer<D>& b, std::size_t n, const PassConstants c,
+                                     const Vec<D> g, const RowParticle s) {
   const Real* __restrict x0 = b.x[0].data();
   const Real* __restrict x1 = b.x[1].data();
   const Real* __restrict x2 = b.x[D - 1].data();
@@ -549,12 +554,14 @@ bool pair_once_terms(PairBuffer<D>& b, std::size_t n, const PassConstants c, con
       const bool both_fluid = s.fluid * fa[k] > 0;
       Real rho_h_ji = 0, rho_h_ij = 0;
       if constexpr (Diff == DensityDiffusion::Fourtakas) {
-        // Taylor branch of pair::hydrostatic_density_difference for x_ji and x_ij = -x_ji;
-        // |x| >= 0.01 is fixed up by the caller.
+        // Series branch of pair::hydrostatic_density_difference for x_ji and x_ij = -x_ji;
+        // |x| >= the series limit is fixed up by the caller.
         const Real g_dot_xji = -(g0 * x0[k] + g1 * x1[k] + (D == 3 ? g2 * xd : 0.0));
         const Real xh = c.rho0_over_b * g_dot_xji;
-        rho_h_ji = c.rho0 * xh * c.inv_gamma * (1.0 + xh * c.taylor_c2 * (1.0 + xh * c.taylor_c3));
-        rho_h_ij = -c.rho0 * xh * c.inv_gamma * (1.0 - xh * c.taylor_c2 * (1.0 - xh * c.taylor_c3));
+        Real odd, even;
+        c.series.parts(xh, odd, even);
+        rho_h_ji = c.rho0 * (even + odd);
+        rho_h_ij = c.rho0 * (even - odd);
         const Real xh_kept = both_fluid ? xh : 0.0;
         t_xh[k] = xh_kept;
         big = std::max(big, std::abs(xh_kept));
@@ -591,7 +598,7 @@ bool pair_once_terms(PairBuffer<D>& b, std::size_t n, const PassConstants c, con
       t_f2[k] = l2 - coef * gx2;
     t_vr[k] = std::abs(vdotx) * inv_r2_eta2;
   }
-  return Diff == DensityDiffusion::Fourtakas && !(big < 0.01);
+  return Diff == DensityDiffusion::Fourtakas && !(big < pair::kHydrostaticSeriesLimit);
 }
 
 // One thread's sums: list indices [lo, reach) (its rows and the neighbours they reach), one
@@ -606,15 +613,15 @@ struct SumView {
   Real& visc(std::size_t j) const { return base[j * kStride + D + 1]; }
 };
 
-// Fourtakas pairs whose hydrostatic argument is too large for the Taylor series: the
-// difference exact - Taylor, added to both particles' density rates (density_diffusion is
+// Fourtakas pairs whose hydrostatic argument is too large for the series: the
+// difference exact - series, added to both particles' density rates (density_diffusion is
 // linear in rho_h).
 template <int D, bool Cubic>
 void fourtakas_fixup(const PairBuffer<D>& b, std::size_t n, const PassConstants c,
                      const RowParticle s, Real& drho_i, const SumView<D> out) {
   for (std::size_t k = 0; k < n; ++k) {
     const Real xh = b.t_xh[k];
-    if (std::abs(xh) < 0.01)
+    if (std::abs(xh) < pair::kHydrostaticSeriesLimit)
       continue;
     const Real q = std::sqrt(b.r2[k]) * c.inv_h;
     Real f;
@@ -628,8 +635,7 @@ void fourtakas_fixup(const PairBuffer<D>& b, std::size_t n, const PassConstants 
     const Real inv_r2_eta2 = 1.0 / (b.r2[k] + c.eta2);
     for (const Real sign : {1.0, -1.0}) {  // x_ji for i, x_ij = -x_ji for j
       const Real x = sign * xh;
-      const Real taylor =
-          c.rho0 * x * c.inv_gamma * (1.0 + x * c.taylor_c2 * (1.0 + x * c.taylor_c3));
+      const Real taylor = c.rho0 * c.series(x);
       const Real exact = c.rho0 * (std::pow(1.0 + x, c.inv_gamma) - 1.0);
       const Real m_over_rho = sign > 0 ? b.m[k] * b.inv_rho[k] : s.mass * s.inv_rho;
       const Real d = pair::density_diffusion(c.delta_h_c0, 0.0, 0.0, exact - taylor, m_over_rho,
@@ -722,6 +728,12 @@ KELP_SPH_CLONES long pair_once_rows(std::size_t row_lo, std::size_t row_hi,
     const bool big = pair_once_terms<D, Cubic, Laminar, Diff>(buf, m, c, g, s);
     Real ai[D] = {};
     Real di = 0, vi = 0;
+    // The row's viscous maximum as its own reduction: inside the sums loop the select chains
+    // every pair on the previous one (a ~7-cycle dependency per pair).
+    const Real* __restrict t_vr = buf.t_vr.data();
+#pragma omp simd reduction(max : vi)
+    for (std::size_t k = 0; k < m; ++k)
+      vi = std::max(vi, t_vr[k]);
     for (std::size_t k = 0; k < m; ++k) {
       const std::size_t j = jb[k];
       const Real mj = buf.m[k];
@@ -732,9 +744,6 @@ KELP_SPH_CLONES long pair_once_rows(std::size_t row_lo, std::size_t row_hi,
       }
       di += buf.t_drho[k];
       out.drho(j) += buf.t_drho_j[k];
-      const Real vr = buf.t_vr[k];
-      vi = vr > vi ? vr : vi;
-      out.visc(j) = vr > out.visc(j) ? vr : out.visc(j);
     }
     if constexpr (Diff == DensityDiffusion::Fourtakas) {
       if (big)
@@ -1017,7 +1026,7 @@ void compute_rates_pair_once(const ParticleSet<D>& p, const Domain<D>& dom,
                        ? Vec<D>(acc + g)
                        : (kind == ParticleKind::MovingBoundary ? acc : Vec<D>::Zero());
       out.drho[i] = drho;
-      out.visc_max[i] = kind == ParticleKind::Fluid ? visc : 0.0;
+      out.visc_max[i] = visc;
     }
   }
   out.interactions = interactions;

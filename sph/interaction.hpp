@@ -60,13 +60,17 @@ template <int D>
 struct Rates {
   // [m/s^2] fluid: total acceleration (gravity included); MovingBoundary: the fluid's force on
   // the particle over its mass (pressure, viscous and tensile terms of its fluid neighbours,
-  // no gravity), so p.mass[i] * acc[i] is the force [N] (2D: N/m); FixedBoundary: 0.
+  // no gravity; with turbulence = Sps the SPS stress term is added by sph/sps.hpp after the
+  // pass), so p.mass[i] * acc[i] is the force [N] (2D: N/m); FixedBoundary: 0.
   std::vector<Vec<D>> acc;
-  std::vector<Real> drho;                       // [kg/m^3/s]
-  std::vector<Real> press;                      // [Pa] EOS pressure used in the pass
-  std::vector<Real> inv_rho;                    // [m^3/kg] 1/rho (scratch)
-  std::vector<Real> tensile;                    // cubic-spline tensile coefficient R (scratch)
-  std::vector<Real> visc_max;                   // [1/s] max_j |v_ij . x_ij| / (r^2 + eta^2) (fluid)
+  std::vector<Real> drho;     // [kg/m^3/s]
+  std::vector<Real> press;    // [Pa] EOS pressure used in the pass
+  std::vector<Real> inv_rho;  // [m^3/kg] 1/rho (scratch)
+  std::vector<Real> tensile;  // cubic-spline tensile coefficient R (scratch)
+  // [1/s] max |v_ij . x_ij| / (r^2 + eta^2) over the pairs counted at particle i: deterministic
+  // pass, all pairs of a fluid particle (0 for boundaries); default pass, the pairs of i's list
+  // row (either kind). The maximum over all particles is the same, every pair's in both.
+  std::vector<Real> visc_max;
   std::vector<NeighbourRecord<D>> record;       // scratch of the pass
   std::vector<unsigned> fluid_before;           // scratch: fluid slots among order()[0 .. s)
   std::array<std::vector<Real>, D> sorted_pos;  // scratch: positions in cell order

@@ -16,6 +16,11 @@ Vec<D> default_gravity() {
   return g;
 }
 
+// Sub-particle-scale turbulence model on top of the viscosity: None, or Sps (Dalrymple &
+// Rogers 2006, DualSPHysics' Laminar+SPS; sph/sps.hpp).
+enum class Turbulence { None, Sps };
+const char* to_string(Turbulence t);
+
 // What the user chooses. SI units throughout.
 template <int D>
 struct FluidOptions {
@@ -33,6 +38,9 @@ struct FluidOptions {
   Viscosity viscosity = Viscosity::Artificial;
   Real alpha = 0.01;  // artificial viscosity coefficient
   Real nu = 1.0e-6;   // [m^2/s] kinematic viscosity (Viscosity::Laminar)
+  // Sps: eddy viscosity nu_t = (C_s dp)^2 |S| and the SPS stress added after the interaction
+  // pass (sph/sps.hpp), with either viscosity (DualSPHysics pairs it with laminar).
+  Turbulence turbulence = Turbulence::None;
   TimeScheme scheme = TimeScheme::Symplectic;
   int verlet_euler_every = 40;  // Verlet: every n-th step is an Euler step
   Real cfl = 0.2;               // CFL number

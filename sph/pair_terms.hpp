@@ -26,15 +26,42 @@ inline Real density_diffusion(Real delta_h_c0, Real rho_i, Real rho_j, Real rho_
   return delta_h_c0 * 2.0 * (rho_j - rho_i - rho_h_ji) * xji_dot_gradw * inv_r2_eta2 * m_over_rho_j;
 }
 
-// Hydrostatic density difference rho_H(x_j) - rho_H(x_i), g.x_ji = gravity . (x_j - x_i).
-// Within a kernel support |x| = rho0 |g.x_ji|/B is ~1e-3, so (1 + x)^a - 1 is evaluated by its
-// cubic Taylor series (truncation error < x^4 < 1e-8 relative for |x| < 0.01), pow otherwise.
+// Hydrostatic density difference rho_H(x_j) - rho_H(x_i) = rho0 ((1 + x)^a - 1), a = 1/gamma,
+// x = rho0 g.x_ji / B, g.x_ji = gravity . (x_j - x_i). Within a kernel support |x| <= gamma 2h g
+// / c0^2 (0.017 in the reference wave flume, coefsound 10), so the binomial series of
+// (1 + x)^a - 1 to x^8 is used for |x| < kHydrostaticSeriesLimit (truncation < 3e-12 relative
+// there), pow beyond. The series is split into odd and even parts, p(+-x) = E(x^2) +- O(x^2) x,
+// so that a pair gets both signs (x_ji for i, x_ij = -x_ji for j) from one evaluation.
+inline constexpr Real kHydrostaticSeriesLimit = 0.05;
+inline constexpr int kHydrostaticSeriesTerms = 8;
+
+struct HydrostaticSeries {
+  Real c[kHydrostaticSeriesTerms + 1] = {};  // c[n] = binomial(a, n), c[0] unused
+  explicit HydrostaticSeries(Real inv_gamma) {
+    Real term = 1;
+    for (int n = 1; n <= kHydrostaticSeriesTerms; ++n) {
+      term *= (inv_gamma - (n - 1)) / n;
+      c[n] = term;
+    }
+  }
+  HydrostaticSeries() = default;
+  // Odd and even parts at x: (1 + x)^a - 1 ~ odd + even, (1 - x)^a - 1 ~ -odd + even.
+  void parts(Real x, Real& odd, Real& even) const {
+    const Real y = x * x;
+    odd = x * (c[1] + y * (c[3] + y * (c[5] + y * c[7])));
+    even = y * (c[2] + y * (c[4] + y * (c[6] + y * c[8])));
+  }
+  Real operator()(Real x) const {
+    Real odd, even;
+    parts(x, odd, even);
+    return odd + even;
+  }
+};
+
 inline Real hydrostatic_density_difference(Real rho0, Real b, Real inv_gamma, Real g_dot_xji) {
   const Real x = rho0 * g_dot_xji / b;
-  if (std::abs(x) < 0.01) {
-    const Real a = inv_gamma;
-    return rho0 * x * a * (1.0 + x * (a - 1.0) * 0.5 * (1.0 + x * (a - 2.0) / 3.0));
-  }
+  if (std::abs(x) < kHydrostaticSeriesLimit)
+    return rho0 * HydrostaticSeries(inv_gamma)(x);
   return rho0 * (std::pow(1.0 + x, inv_gamma) - 1.0);
 }
 

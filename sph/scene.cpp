@@ -83,9 +83,9 @@ class Builder {
   void check_overlaps() const;
   void carve_cylinders();
   void set_densities(const FluidModel<D>& model);
-  void assign_mdbc_ghosts();
+  void assign_mdbc_ghosts(Real h);
   void add_paddle(const WavemakerSceneSpec& w);
-  void make_waves(const WavemakerSceneSpec& w, Real g);
+  void make_waves(const WavemakerSceneSpec& w, Real g, Real h);
   void add_damping_zones();
 
   const FluidSceneSpec& spec_;
@@ -246,12 +246,6 @@ template <int D>
 void Builder<D>::add_paddle(const WavemakerSceneSpec& w) {
   const std::string where = "<wavemaker>";
   const Real dp = spec_.dp;
-  if (spec_.boundary == BoundaryMethod::Mdbc) {
-    fail(w.line, where,
-         "boundary=\"mdbc\" of the <fluid> (line " + std::to_string(spec_.line) +
-             ") is not available with a <wavemaker> in a case file yet (the moving paddle's ghost "
-             "nodes); allowed: boundary=\"dbc\", or the programmatic make_wave_flume");
-  }
   for (const TankSpec& t : spec_.tanks) {
     if (t.lo.x() < w.x && w.x < t.hi.x()) {
       paddle_tank_ = &t;
@@ -287,7 +281,7 @@ void Builder<D>::add_paddle(const WavemakerSceneSpec& w) {
 // The paddle motion and its checks: the paddle must keep clear of the tank's back wall and of
 // the domain over its whole excursion.
 template <int D>
-void Builder<D>::make_waves(const WavemakerSceneSpec& w, Real g) {
+void Builder<D>::make_waves(const WavemakerSceneSpec& w, Real g, Real h) {
   const std::string where = "<wavemaker>";
   if (!(g > 0)) {
     fail(w.line, where,
@@ -337,6 +331,17 @@ void Builder<D>::make_waves(const WavemakerSceneSpec& w, Real g) {
          "attribute 'x' = " + num(w.x) + " m: the paddle face travels to " + num(front) +
              " m, outside the <domain> (line " + std::to_string(spec_.domain_line) +
              "); allowed: a paddle inside the domain over its whole stroke");
+  }
+  if (w.active_absorption) {
+    ActiveAbsorption<D> a;
+    a.face_x = w.x;
+    a.depth = depth;
+    a.still_level = paddle_tank_->lo.z() + depth;
+    a.gauge_offset = w.absorption_offset ? *w.absorption_offset : 2 * h + dp;
+    a.gauge_y = 0.5 * (paddle_tank_->lo.y() + paddle_tank_->hi.y());
+    a.drift_time = w.absorption_drift_time;
+    a.max_correction = back - paddle_tank_->lo.x();  // room behind the paddle's design stroke
+    scene_.absorption = a;
   }
 }
 
@@ -521,6 +526,7 @@ Scene<D> Builder<D>::build() {
   opt.viscosity = spec_.viscosity;
   opt.alpha = spec_.alpha;
   opt.nu = spec_.nu;
+  opt.turbulence = spec_.turbulence;
   opt.scheme = spec_.scheme;
   opt.verlet_euler_every = spec_.verlet_euler_every;
   opt.cfl = spec_.cfl;
@@ -595,9 +601,9 @@ Scene<D> Builder<D>::build() {
   }();
   set_densities(model);
   if (spec_.boundary == BoundaryMethod::Mdbc)
-    assign_mdbc_ghosts();
+    assign_mdbc_ghosts(model.h);
   if (spec_.wavemaker)
-    make_waves(*spec_.wavemaker, model.opt.gravity.norm());
+    make_waves(*spec_.wavemaker, model.opt.gravity.norm(), model.h);
   add_damping_zones();
 
   for (const GaugeSceneSpec& g : spec_.gauges) {
@@ -625,8 +631,14 @@ Scene<D> Builder<D>::build() {
 // the boundary boxes and the cylinders. A box or cylinder face that rests on a tank wall (within
 // dp/2 of the tank's inner face) is extended through that wall, so that particles near the
 // contact mirror across the free faces, not into the other solid (sph/mdbc.hpp).
+// The wavemaker paddle is a solid of its own, as in make_wave_flume: the half space behind its
+// front face (x < face, unbounded along the other axes), so that its particles mirror across
+// the face only, not across its back or into the tank walls it spans, and only those within 2h
+// of the face (`h` the smoothing length; the deeper ones never see fluid). Its offsets are
+// relative to the particles and the paddle only translates, so they hold at every paddle
+// position (the ghost node x + offset is the mirror image across the moved face).
 template <int D>
-void Builder<D>::assign_mdbc_ghosts() {
+void Builder<D>::assign_mdbc_ghosts(Real h) {
   const Real dp = spec_.dp;
   const Real inf = std::numeric_limits<Real>::infinity();
   const bool periodic[3] = {scene_.domain.periodic[0], D == 3 && scene_.domain.periodic[D - 2],
@@ -678,7 +690,24 @@ void Builder<D>::assign_mdbc_ghosts() {
          "boundary=\"mdbc\" but the scene has no <tank>, <boundary_box> or "
          "<boundary_cylinder> to mirror across; allowed: boundary=\"dbc\", or add a wall");
   }
-  assign_ghost_offsets(scene_.particles, solid_union<D>(std::move(solids)), dp);
+  ParticleSet<D>& p = scene_.particles;
+  // The paddle's particles are one contiguous run of slots (staged after the boundary boxes).
+  std::size_t paddle_first = p.size(), paddle_last = p.size();
+  if (paddle_part_) {
+    paddle_first = 0;
+    while (paddle_first < p.size() && !(p.kind[paddle_first] == ParticleKind::MovingBoundary &&
+                                        p.group[paddle_first] == scene_.paddle_group))
+      ++paddle_first;
+    paddle_last = paddle_first + scene_.parts[*paddle_part_].particles;
+  }
+  const SolidShape<D> walls = solid_union<D>(std::move(solids));
+  assign_ghost_offsets(p, walls, dp, 0, paddle_first);
+  assign_ghost_offsets(p, walls, dp, paddle_last, p.size());
+  if (paddle_part_) {
+    LatticeBox<D> behind_face{Vec<D>::Constant(-inf), Vec<D>::Constant(inf)};
+    behind_face.hi[0] = spec_.wavemaker->x;
+    assign_ghost_offsets(p, solid_box<D>(behind_face), dp, paddle_first, paddle_last, 2 * h);
+  }
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include "sph/model.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/particles.hpp"
+#include "sph/wavemaker_driver.hpp"
 
 namespace kelp::sph {
 
@@ -95,7 +96,10 @@ struct WavemakerSceneSpec {
   hydro::JonswapSpec jonswap;   // hs, tp, gamma, seed, components
   double x = 0.0;               // [m] rest position of the paddle face
   int layers = 3;
-  double record_interval = 0.01;  // [s] paddle.csv
+  double record_interval = 0.01;            // [s] paddle.csv
+  bool active_absorption = false;           // ActiveAbsorption at the paddle
+  std::optional<double> absorption_offset;  // [m] gauge in front of the face; absent: 2h + dp
+  double absorption_drift_time = 5.0;       // [s] ActiveAbsorption::drift_time
   int line = 0;
 };
 
@@ -122,6 +126,7 @@ struct FluidSceneSpec {
   Viscosity viscosity = Viscosity::Artificial;
   double alpha = 0.01;
   double nu = 1.0e-6;
+  Turbulence turbulence = Turbulence::None;  // FluidOptions::turbulence
   DensityDiffusion diffusion = DensityDiffusion::Fourtakas;
   double delta = 0.1;
   TimeScheme scheme = TimeScheme::Symplectic;
@@ -172,8 +177,9 @@ struct Scene {
   std::shared_ptr<const hydro::PaddleMotion> paddle_motion;
   std::shared_ptr<const hydro::RegularPistonWavemaker> regular_wave;  // when wave="regular"
   int paddle_group = 1;
-  double paddle_record_interval = 0.01;  // [s]
-  double paddle_max_excursion = 0.0;     // [m] largest |X(t)|
+  double paddle_record_interval = 0.01;           // [s]
+  double paddle_max_excursion = 0.0;              // [m] largest |X(t)|
+  std::optional<ActiveAbsorption<D>> absorption;  // <wavemaker absorption="active">
   std::vector<std::string> wave_warnings;
   std::vector<DampingZoneSpec> damping_zones;
 };

@@ -72,14 +72,19 @@ void Simulation<D>::reorder() {
 
 template <int D>
 void Simulation<D>::evaluate(Real t) {
-  // The default pass bins with its own list; the grid is for mDBC and the deterministic pass.
-  if (model_.opt.deterministic || model_.opt.boundary == BoundaryMethod::Mdbc)
+  // The default pass bins with its own list; the grid is for mDBC, the deterministic pass and
+  // the SPS pass.
+  const bool sps = model_.opt.turbulence == Turbulence::Sps;
+  if (model_.opt.deterministic || model_.opt.boundary == BoundaryMethod::Mdbc || sps)
     grid_.build(p_.pos);
   // mDBC: boundary densities from their ghost nodes at the current positions (the
   // integrators leave these boundary densities alone, see keeps_mdbc_density).
   if (model_.opt.boundary == BoundaryMethod::Mdbc)
     update_mdbc_density(p_, grid_, model_);
   compute_rates(p_, grid_, model_, rates_);
+  // SPS turbulence: velocity gradients -> SPS stress -> its divergence added to rates_.acc.
+  if (sps)
+    apply_sps(p_, grid_, model_, sps_, rates_);
   interactions_ += rates_.interactions;
   check_rates(p_, rates_, StepContext{t, steps_, steps_ > 0 ? &dt_ : nullptr, true});
 }

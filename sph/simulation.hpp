@@ -12,6 +12,7 @@
 #include "sph/model.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/particles.hpp"
+#include "sph/sps.hpp"
 #include "sph/time_step.hpp"
 
 namespace kelp::sph {
@@ -72,6 +73,8 @@ class Simulation {
   const ParticleSet<D>& particles() const { return p_; }
   // Rates of the latest evaluation (slots as in particles() at that evaluation).
   const Rates<D>& rates() const { return rates_; }
+  // SPS state of the latest evaluation (turbulence = Sps; empty otherwise).
+  const SpsFields<D>& sps() const { return sps_; }
   ParticleSet<D>& mutable_particles() { return p_; }  // tests / coupling: edit between steps
   const Domain<D>& domain() const { return grid_.domain(); }
   // EOS pressure of every slot.
@@ -92,6 +95,7 @@ class Simulation {
   ParticleSet<D> p_;
   CellGrid<D> grid_;
   Rates<D> rates_;
+  SpsFields<D> sps_;  // turbulence = Sps: the SPS pass's fields (scratch between evaluations)
   DtChoice dt_;
   std::map<int, ImposedMotion<D>> motions_;
   std::vector<std::shared_ptr<BoundaryDriver<D>>> drivers_;

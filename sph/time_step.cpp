@@ -25,6 +25,10 @@ DtChoice choose_dt(const ParticleSet<D>& p, const Rates<D>& r, const FluidModel<
   Real amax = 0, cmax = model.c0, vmax = 0;
   std::size_t ia = 0, ic = 0, iv = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
+    if (r.visc_max[i] > vmax) {  // every particle: see Rates::visc_max
+      vmax = r.visc_max[i];
+      iv = i;
+    }
     if (!is_fluid(p.kind[i]))
       continue;
     const Real a = r.acc[i].norm();
@@ -36,10 +40,6 @@ DtChoice choose_dt(const ParticleSet<D>& p, const Rates<D>& r, const FluidModel<
     if (c > cmax) {
       cmax = c;
       ic = i;
-    }
-    if (r.visc_max[i] > vmax) {
-      vmax = r.visc_max[i];
-      iv = i;
     }
   }
   DtChoice d;

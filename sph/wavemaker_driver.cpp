@@ -1,8 +1,12 @@
-// Piston wavemaker driver: rigid x-translation of the paddle group, motion and force record.
+// Piston wavemaker driver: rigid x-translation of the paddle group, active absorption, motion
+// and force record.
 #include "sph/wavemaker_driver.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
+
+#include "sph/guards.hpp"
 
 namespace kelp::sph {
 
@@ -20,9 +24,70 @@ PistonWavemakerDriver<D>::PistonWavemakerDriver(int group,
 }
 
 template <int D>
+void PistonWavemakerDriver<D>::enable_absorption(const ActiveAbsorption<D>& a,
+                                                 const FluidModel<D>& model,
+                                                 const Domain<D>& domain) {
+  const Real g = model.opt.gravity.norm();
+  if (!(a.depth > 0) || !(a.gauge_offset > 0) || !(a.drift_time > 0) || !(g > 0)) {
+    throw std::invalid_argument(
+        "PistonWavemakerDriver: active absorption needs depth > 0, gauge_offset > 0, "
+        "drift_time > 0 and gravity (got depth " +
+        std::to_string(a.depth) + " m, gauge_offset " + std::to_string(a.gauge_offset) +
+        " m, drift_time " + std::to_string(a.drift_time) + " s)");
+  }
+  absorption_ = a;
+  gauge_.emplace(model, domain);
+  sqrt_g_over_h_ = std::sqrt(g / a.depth);
+  correction_ = 0;
+  error_mean_ = 0;
+}
+
+template <int D>
 void PistonWavemakerDriver<D>::move_to(Real t, const Rates<D>& latest, ParticleSet<D>& p) {
-  const Real x = motion_->displacement(t);
-  const Real v = motion_->velocity(t);
+  Real x = motion_->displacement(t);
+  Real v = motion_->velocity(t);
+  Real eta_error = 0;
+  if (absorption_) {
+    // The gauge in front of the face as it stands now (X of the previous call).
+    const ActiveAbsorption<D>& a = *absorption_;
+    const Real dt = first_call_ ? Real(0) : t - last_call_;
+    Vec<D> at = Vec<D>::Zero();
+    at[0] = a.face_x + motion_->displacement(last_call_) + correction_ + a.gauge_offset;
+    if constexpr (D == 3)
+      at[1] = a.gauge_y;
+    gauge_->bind(p);
+    const Real eta = gauge_->elevation(at) - a.still_level;
+    if (!std::isfinite(eta)) {
+      Diagnosis d;
+      d.what = "active absorption: no water surface at the paddle's gauge";
+      d.position.assign(at.data(), at.data() + D);
+      d.time = t;
+      d.detail = "the elevation gauge " + std::to_string(a.gauge_offset) +
+                 " m in front of the paddle face reads no water (the water left the paddle: "
+                 "the wave is too steep for it, or the gauge offset reaches beyond the water)";
+      throw SphError(d);
+    }
+    eta_error = eta - motion_->target_elevation(at[0], t);
+    // High-pass: a steady part of the error (the gauge's reading of still water, the mean
+    // set-down under the waves) would otherwise push the paddle steadily away.
+    error_mean_ += dt / a.drift_time * (eta_error - error_mean_);
+    const Real u_c = -sqrt_g_over_h_ * (eta_error - error_mean_);
+    const Real rate = u_c - correction_ / a.drift_time;
+    correction_ += dt * rate;
+    if (!(std::abs(correction_) <= a.max_correction)) {
+      Diagnosis d;
+      d.what = "active absorption: paddle correction beyond the room in the flume";
+      d.position.assign(at.data(), at.data() + D);
+      d.time = t;
+      d.detail = "correction displacement X_c = " + std::to_string(correction_) +
+                 " m, beyond the " + std::to_string(a.max_correction) +
+                 " m the tank leaves behind the paddle's design stroke (reflected waves larger "
+                 "than the paddle can absorb: lengthen the beach or the room behind the paddle)";
+      throw SphError(d);
+    }
+    x += correction_;
+    v += rate;
+  }
   const bool sample = first_call_ || t >= next_sample_ - 1e-12 * interval_;
   Vec<D> force = Vec<D>::Zero();
   const bool have_rates = latest.acc.size() == p.size();
@@ -43,6 +108,8 @@ void PistonWavemakerDriver<D>::move_to(Real t, const Rates<D>& latest, ParticleS
     s.velocity = v;
     s.force = force;
     s.force_time = first_call_ ? Real(0) : last_call_;
+    s.correction = correction_;
+    s.eta_error = eta_error;
     record_.push_back(s);
     while (interval_ > 0 && next_sample_ <= t + 1e-12 * interval_)
       next_sample_ += interval_;
@@ -58,13 +125,15 @@ void PistonWavemakerDriver<D>::write_csv(const std::string& path) const {
     throw std::runtime_error("PistonWavemakerDriver: cannot write " + path);
   // World axes: a 2D flume lies in x-z and its force is per metre of width.
   std::fprintf(f, "%s\n",
-               D == 3 ? "time_s,X_m,velocity_m_s,force_time_s,force_x_N,force_y_N,force_z_N"
-                      : "time_s,X_m,velocity_m_s,force_time_s,force_x_N_per_m,force_z_N_per_m");
+               D == 3 ? "time_s,X_m,velocity_m_s,force_time_s,force_x_N,force_y_N,force_z_N,"
+                        "absorption_X_m,absorption_eta_error_m"
+                      : "time_s,X_m,velocity_m_s,force_time_s,force_x_N_per_m,force_z_N_per_m,"
+                        "absorption_X_m,absorption_eta_error_m");
   for (const auto& s : record_) {
     std::fprintf(f, "%.9g,%.9g,%.9g,%.9g", s.t, s.displacement, s.velocity, s.force_time);
     for (int a = 0; a < D; ++a)
       std::fprintf(f, ",%.9g", s.force[a]);
-    std::fprintf(f, "\n");
+    std::fprintf(f, ",%.9g,%.9g\n", s.correction, s.eta_error);
   }
   std::fclose(f);
 }

@@ -97,7 +97,8 @@ void print_relaxation(std::ostream& out, double t, double motion, double toleran
 
 StemChain build_stem_chain(const casefile::CaseSpec& spec, const casefile::StemCaseSpec& stem,
                            const std::shared_ptr<const hydro::FlowField>& flow,
-                           const std::function<void(mb::ChainSystem&)>& extra_loads) {
+                           const std::function<void(mb::ChainSystem&)>& extra_loads,
+                           const std::function<void(mb::ChainModel&)>& adjust_model) {
   StemChain run;
   run.name = stem.rod.name;
   const bool is_static = spec.run.mode == casefile::RunSpec::Mode::Static;
@@ -105,6 +106,8 @@ StemChain build_stem_chain(const casefile::CaseSpec& spec, const casefile::StemC
   if (is_static)
     rod.damping_time = std::max(rod.damping_time, mb::relaxation_damping_time(rod));
   mb::ChainModel model = mb::discretise(rod);
+  if (adjust_model)
+    adjust_model(model);
   run.chain = std::make_shared<mb::ChainSystem>(model, chain_options(spec.solver));
   mb::ChainSystem& chain = *run.chain;
   if (spec.gravity) {

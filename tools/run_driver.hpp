@@ -56,9 +56,12 @@ struct StemChain {
   std::shared_ptr<mb::ChainSystem> chain;
   Eigen::Vector3d rest_tip = Eigen::Vector3d::Zero();
 };
+// `adjust_model` (optional) may change the discretised model before the chain is built from
+// it (a coupled stem's rotational added inertia, coupling/added_mass.hpp).
 StemChain build_stem_chain(const casefile::CaseSpec& spec, const casefile::StemCaseSpec& stem,
                            const std::shared_ptr<const hydro::FlowField>& flow,
-                           const std::function<void(mb::ChainSystem&)>& extra_loads = {});
+                           const std::function<void(mb::ChainSystem&)>& extra_loads = {},
+                           const std::function<void(mb::ChainModel&)>& adjust_model = {});
 
 // What results.h5 records about a stem, and one output frame of its chain.
 io::StemOutputInfo stem_output_info(const casefile::StemCaseSpec& stem);

@@ -206,22 +206,36 @@ std::unique_ptr<CoupledStem> make_coupled_stem(const casefile::CaseSpec& spec,
                   ? coupling::StageCoupling::EachStage
                   : coupling::StageCoupling::CorrectorOnly;
   c->filter_time = k.filter_time;
-  c->stem = build_stem_chain(spec, stem, nullptr, [&](mb::ChainSystem& chain) {
+  // The particles' geometry from the discretised model; with an added mass also the rotational
+  // added inertia of the envelope, added to the segments' inertia (docs/COUPLING.md).
+  std::vector<Eigen::Vector3d> rotational;
+  auto adjust_model = [&](mb::ChainModel& model) {
     try {
-      c->geometry = coupling::make_stem_geometry(chain.model(), po);
+      c->geometry = coupling::make_stem_geometry(model, po);
     } catch (const std::invalid_argument& e) {
       throw casefile::CaseError(coupling_where(spec, stem) + e.what());
     }
     if (k.added_mass > 0.0) {
-      std::vector<double> m(chain.model().segments.size());
-      for (std::size_t j = 0; j < m.size(); ++j) {
-        m[j] = k.added_mass * fluid.rho0 * c->geometry.section_area() *
-               chain.model().segments[j].length;
-      }
-      c->added_mass = std::make_shared<coupling::ArtificialAddedMass>(m);
-      chain.add_load(c->added_mass);
+      rotational = coupling::envelope_rotational_inertia(
+          model, k.added_mass, fluid.rho0, c->geometry.section_area(), c->geometry.diameter);
+      coupling::add_rotational_inertia(model, rotational);
     }
-  });
+  };
+  c->stem = build_stem_chain(
+      spec, stem, nullptr,
+      [&](mb::ChainSystem& chain) {
+        if (k.added_mass > 0.0) {
+          std::vector<double> m(chain.model().segments.size());
+          for (std::size_t j = 0; j < m.size(); ++j) {
+            m[j] = k.added_mass * fluid.rho0 * c->geometry.section_area() *
+                   chain.model().segments[j].length;
+          }
+          c->added_mass = std::make_shared<coupling::ArtificialAddedMass>(m);
+          c->added_mass->set_rotational_inertia(rotational);
+          chain.add_load(c->added_mass);
+        }
+      },
+      adjust_model);
   return c;
 }
 
@@ -286,6 +300,10 @@ void add_coupled_stems(sph::Scene<3>& scene, std::vector<std::unique_ptr<Coupled
     c.driver = std::make_shared<coupling::StemDriver>(c.stem.chain, c.geometry, first, group,
                                                       scene.options.scheme, c.stages);
     c.driver->set_added_mass(c.added_mass, c.filter_time);
+    // mDBC: the stem particles mirror across the stem's (envelope's) surface; offsets kept in
+    // the segment frames (coupling::StemDriver::enable_mdbc_ghosts).
+    if (scene.options.boundary == sph::BoundaryMethod::Mdbc)
+      c.driver->enable_mdbc_ghosts(2 * sph::smoothing_length<3>(scene.options.coefh, dp), p);
   }
 }
 
@@ -364,6 +382,8 @@ RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) 
   if (scene.paddle_motion) {
     paddle = std::make_shared<sph::PistonWavemakerDriver<D>>(
         scene.paddle_group, scene.paddle_motion, scene.paddle_record_interval);
+    if (scene.absorption)
+      paddle->enable_absorption(*scene.absorption, sim.model(), sim.domain());
     sim.add_driver(paddle);
   }
   for (const sph::DampingZoneSpec& z : scene.damping_zones)
@@ -387,6 +407,7 @@ RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) 
   info.text_attributes = {{"kernel", sph::to_string(model.opt.kernel)},
                           {"scheme", sph::to_string(model.opt.scheme)},
                           {"viscosity", sph::to_string(model.opt.viscosity)},
+                          {"turbulence", sph::to_string(model.opt.turbulence)},
                           {"diffusion", sph::to_string(model.opt.diffusion)},
                           {"case_file", spec.file}};
   io::SphOutput output(options.output_dir, spec.name, info);
@@ -410,7 +431,8 @@ RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) 
       c->csv.open(path);
       if (!c->csv)
         throw io::OutputError("cannot write " + path);
-      c->csv << "time_s,dt_s,Fx_N,Fy_N,Fz_N,Mx_base_Nm,My_base_Nm,Mz_base_Nm,power_W,work_J\n";
+      c->csv << "time_s,dt_s,Fx_N,Fy_N,Fz_N,Mx_base_Nm,My_base_Nm,Mz_base_Nm,power_W,work_J,"
+                "Rx_clamp_N,Ry_clamp_N,Rz_clamp_N,MRx_clamp_Nm,MRy_clamp_Nm,MRz_clamp_Nm\n";
       c->csv << std::setprecision(10);
     }
   }
@@ -425,7 +447,9 @@ RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) 
         const coupling::CouplingRecord& r = records[c->written_records];
         c->csv << r.time << "," << r.dt << "," << r.force.x() << "," << r.force.y() << ","
                << r.force.z() << "," << r.moment.x() << "," << r.moment.y() << "," << r.moment.z()
-               << "," << r.power << "," << r.work << "\n";
+               << "," << r.power << "," << r.work << "," << r.base_force.x() << ","
+               << r.base_force.y() << "," << r.base_force.z() << "," << r.base_moment.x() << ","
+               << r.base_moment.y() << "," << r.base_moment.z() << "\n";
       }
       c->csv.flush();
     }

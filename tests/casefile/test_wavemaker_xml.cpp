@@ -190,11 +190,89 @@ TEST(CasefileWavemaker, DampingZoneOutsideTheTankIsRefused) {
   expect_has(empty, "nonzero length");
 }
 
-TEST(CasefileWavemaker, MdbcWithAWavemakerIsRefused) {
-  const std::string msg =
-      scene_error(with(R"(coefsound="10")", R"(coefsound="10" boundary="mdbc")"));
-  expect_has(msg, "flume.xml:8: <wavemaker>");
-  expect_has(msg, "boundary=\"mdbc\"");
+// boundary="mdbc" with a <wavemaker>: the paddle's ghost offsets equal make_wave_flume's (its
+// particles mirror across the front face only, those within 2h of it), and the tank's walls
+// keep theirs (mirrored across the inner faces).
+TEST(CasefileWavemaker, MdbcFlumeGivesThePaddleTheProgrammaticGhosts) {
+  const kc::CaseSpec spec = kc::parse_case_string(
+      with(R"(coefsound="10")", R"(coefsound="10" boundary="mdbc")"), "flume.xml");
+  const ks::Scene<2> scene = ks::build_scene<2>(*spec.fluid);
+  const auto motion =
+      std::make_shared<kh::RegularPistonWavemaker>(0.09, 1.4, 0.35, kh::WaveOrder::Second, 2.0);
+  ks::WaveFlumeSpec<2> fs;
+  fs.depth = 0.35;
+  fs.length = 1.5;
+  fs.freeboard = 0.2;
+  fs.layers = 3;
+  fs.beach = {1.0, 1.5, 10.0, 0};
+  fs.fluid.dp = 0.025;
+  fs.fluid.coefsound = 10;
+  fs.fluid.boundary = ks::BoundaryMethod::Mdbc;
+  const ks::WaveFlume<2> flume = ks::make_wave_flume<2>(fs, motion, motion->max_excursion());
+  // Paddle ghost offsets by lattice position (units of dp/2).
+  auto paddle_ghosts = [](const ks::ParticleSet<2>& p) {
+    std::vector<std::array<double, 4>> out;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] == ks::ParticleKind::MovingBoundary)
+        out.push_back({std::round(p.pos[i][0] / 0.0125), std::round(p.pos[i][1] / 0.0125),
+                       p.ghost[i][0], p.ghost[i][1]});
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const auto a = paddle_ghosts(scene.particles), b = paddle_ghosts(flume.sim->particles());
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_EQ(a.size(), 3u * 22u);  // 3 layers x 0.55 m / dp
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i][0], b[i][0]);
+    EXPECT_EQ(a[i][1], b[i][1]);
+    EXPECT_NEAR(a[i][2], b[i][2], 1e-12);
+    EXPECT_NEAR(a[i][3], b[i][3], 1e-12);
+    // 2 d along +x at depth d = -x behind the face x = 0 (every layer is within 2h = 2.83 dp).
+    EXPECT_NEAR(a[i][2], -2 * a[i][0] * 0.0125, 1e-12);
+    EXPECT_EQ(a[i][3], 0.0);
+  }
+  // The tank's side walls mirror horizontally, its bed vertically (x inside the tank).
+  const ks::ParticleSet<2>& p = scene.particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != ks::ParticleKind::FixedBoundary)
+      continue;
+    const double x = p.pos[i][0], z = p.pos[i][1];
+    if (z < 0 && x > -0.175 && x < 1.5) {
+      EXPECT_NEAR(p.ghost[i][1], -2 * z, 1e-12);
+    }
+    if (z > 0 && x > 1.5) {
+      EXPECT_NEAR(p.ghost[i][0], -2 * (x - 1.5), 1e-12);
+    }
+  }
+}
+
+// The narrow 3D flume (periodic in y) with mDBC: the paddle's particles mirror along +x only,
+// 2 d at depth d behind the face, whatever their y (no side walls on the periodic axis) or z.
+TEST(CasefileWavemaker, Mdbc3DFlumePaddleMirrorsAlongX) {
+  const kc::CaseSpec spec = kc::parse_case_file(
+      std::string(KELP_SOURCE_DIR) + "/xmlcases/flume3d_regular.xml", {"fluid.boundary=mdbc"});
+  const ks::Scene<3> scene = ks::build_scene<3>(*spec.fluid);
+  const ks::ParticleSet<3>& p = scene.particles;
+  const double face = spec.fluid->wavemaker->x;
+  const double two_h = 2 * std::sqrt(3.0) * spec.fluid->coefh * spec.fluid->dp;
+  std::size_t paddle = 0, mirrored = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != ks::ParticleKind::MovingBoundary)
+      continue;
+    ++paddle;
+    const double depth = face - p.pos[i][0];
+    if (depth > two_h) {
+      EXPECT_EQ(p.ghost[i].norm(), 0.0);
+      continue;
+    }
+    ++mirrored;
+    EXPECT_NEAR(p.ghost[i][0], 2 * depth, 1e-12);
+    EXPECT_EQ(p.ghost[i][1], 0.0);
+    EXPECT_EQ(p.ghost[i][2], 0.0);
+  }
+  EXPECT_GT(paddle, 0u);
+  EXPECT_EQ(mirrored, paddle);  // 3 layers, the deepest at 2.5 dp < 2h = 3.46 dp
 }
 
 // Waves beyond 2nd-order theory or the breaking limit build, with warnings (kelp info / run

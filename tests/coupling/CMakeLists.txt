@@ -4,8 +4,10 @@
 add_executable(test_coupling
   test_kinematics.cpp
   test_hydrostatic.cpp
+  test_stem_mdbc.cpp
 )
-target_link_libraries(test_coupling PRIVATE GTest::gtest_main kelp_coupling kelp_warnings)
+target_link_libraries(test_coupling PRIVATE GTest::gtest_main kelp_coupling kelp_app kelp_warnings)
+target_compile_definitions(test_coupling PRIVATE KELP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_coupling TEST_FILTER "-*Validation*" PROPERTIES LABELS coupling
                      ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(test_coupling TEST_FILTER "*Validation*" TEST_SUFFIX _validation

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -21,8 +22,9 @@
 namespace kelp::coupling {
 namespace {
 
-constexpr double kWidth = 0.08;  // [m] tank, 4 envelope diameters at dp = D
-constexpr double kDepth = 0.35;  // [m] the study's water depth
+constexpr double kWidth = 0.08;       // [m] tank, 4 envelope diameters at dp = D
+constexpr double kDepth = 0.35;       // [m] the study's water depth
+constexpr double kLongFilter = 0.05;  // [s] added-mass filter that holds the light stems
 
 struct HydrostaticResult {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  // time-averaged fluid force [N]
@@ -179,55 +181,152 @@ TEST(HydrostaticTankValidation, ExtremeStemsStayStable) {
 // A stem set swinging in its first mode (tip 0.02 m/s along x) in still water: a stable
 // exchange only loses energy to the fluid (no source: the stem's kinetic + elastic energy must
 // fall), the fluid stays slow (still water's spurious currents are ~0.014 m/s here) and the
-// stem stays near upright.
-void expect_swing_decays(double density, double youngs_modulus) {
-  StemTankSpec spec = reference_stem_tank(0.01, 10);
-  spec.width = kWidth;
+// stem stays near upright. An unstable exchange grows the energy until the driver's guard
+// (StemGuardOptions) stops the run with a CouplingInstabilityError.
+struct SwingCase {
+  double dp = 0.01;           // [m]
+  double width = kWidth;      // [m] tank
+  double density = 0.0;       // [kg/m^3]; 0: the reference stem's 290
+  double youngs_modulus = 0;  // [Pa]; 0: the reference stem's 0.82 MPa
+  double filter_time = 0.0;   // [s] added-mass filter; 0: StemTankSpec's default
+  bool laminar = false;       // laminar viscosity instead of the artificial one
+  bool rotational = true;     // rotational added inertia too (StemTankSpec)
+  double end = 0.06;          // [s]
+};
+
+struct SwingResult {
+  double e0 = 0.0, e1 = 0.0;  // [J] stem kinetic + elastic energy at the start and the end
+  double max_tip = 0.0;       // [m] largest |tip x - base x|
+  double max_fluid = 0.0;     // [m/s] fastest fluid particle at the end
+  bool stopped = false;       // the guard stopped the run
+  std::string diagnosis;      // its message
+  double stop_time = 0.0;     // [s]
+};
+
+SwingResult swing(const SwingCase& c) {
+  StemTankSpec spec = reference_stem_tank(c.dp, 10);
+  if (c.filter_time > 0)
+    spec.added_mass_filter_time = c.filter_time;
+  if (c.laminar)
+    spec.fluid.viscosity = sph::Viscosity::Laminar;
+  spec.rotational_added_inertia = c.rotational;
+  spec.width = c.width;
   spec.depth = kDepth;
   spec.initial_tip_speed = 0.02;
-  if (density > 0)
-    spec.rod.density = density;
-  if (youngs_modulus > 0) {
-    spec.rod.youngs_modulus = youngs_modulus;
-    spec.rod.shear_modulus = youngs_modulus / 3.0;
+  if (c.density > 0)
+    spec.rod.density = c.density;
+  if (c.youngs_modulus > 0) {
+    spec.rod.youngs_modulus = c.youngs_modulus;
+    spec.rod.shear_modulus = c.youngs_modulus / 3.0;
   }
   StemTank tank = make_stem_tank(spec);
-  const double e0 = tank.chain->kinetic_energy() + tank.chain->elastic_energy();
-  double max_tip = 0.0, max_fluid = 0.0;
-  while (tank.sim->time() < 0.06) {
-    tank.sim->step();
-    max_tip = std::max(max_tip, std::abs(tank.chain->tip().x()));
+  SwingResult r;
+  r.e0 = tank.chain->kinetic_energy() + tank.chain->elastic_energy();
+  try {
+    while (tank.sim->time() < c.end) {
+      tank.sim->step();
+      r.max_tip = std::max(r.max_tip, std::abs(tank.chain->tip().x()));
+    }
+  } catch (const CouplingInstabilityError& e) {
+    r.stopped = true;
+    r.diagnosis = e.what();
+    r.stop_time = e.time();
   }
   const auto& p = tank.sim->particles();
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] == sph::ParticleKind::Fluid)
-      max_fluid = std::max(max_fluid, p.vel[i].norm());
+      r.max_fluid = std::max(r.max_fluid, p.vel[i].norm());
   }
-  const double e1 = tank.chain->kinetic_energy() + tank.chain->elastic_energy();
+  r.e1 = tank.chain->kinetic_energy() + tank.chain->elastic_energy();
   std::printf(
-      "rho_s %.0f, E %.3g: max tip x %.3g m, max fluid |v| %.3g m/s, stem energy %.3g "
-      "-> %.3g J, work by the fluid %.3g J\n",
-      spec.rod.density, spec.rod.youngs_modulus, max_tip, max_fluid, e0, e1, tank.driver->work());
-  EXPECT_LT(e1, e0);
-  EXPECT_LT(max_fluid, 0.1);
-  EXPECT_LT(max_tip, 0.01 * spec.rod.length);
+      "dp %.3g, rho_s %.0f, E %.3g, filter %.3g s%s: max tip x %.3g m, max fluid |v| %.3g m/s, "
+      "stem energy %.3g -> %.3g J, work by the fluid %.3g J%s%s\n",
+      c.dp, spec.rod.density, spec.rod.youngs_modulus, spec.added_mass_filter_time,
+      c.laminar ? ", laminar" : "", r.max_tip, r.max_fluid, r.e0, r.e1, tank.driver->work(),
+      r.stopped ? "; STOPPED: " : "", r.diagnosis.c_str());
+  return r;
+}
+
+void expect_swing_decays(const SwingCase& c) {
+  const SwingResult r = swing(c);
+  EXPECT_FALSE(r.stopped) << r.diagnosis;
+  EXPECT_LT(r.e1, r.e0);
+  EXPECT_LT(r.max_fluid, 0.1);
+  EXPECT_LT(r.max_tip, 0.01 * 0.25);
+}
+
+// The guard's diagnosis names the stem, the quantity and its growth, the time, the likely
+// cause and the remedy.
+void expect_stopped_with_diagnosis(const SwingCase& c) {
+  const SwingResult r = swing(c);
+  ASSERT_TRUE(r.stopped) << "energy " << r.e0 << " -> " << r.e1 << " J";
+  EXPECT_LT(r.stop_time, c.end);
+  for (const char* word : {"stem 'reference' unstable at t = ", "kinetic + elastic energy grew",
+                           "added-mass instability", "filter_time"}) {
+    EXPECT_NE(r.diagnosis.find(word), std::string::npos) << word << " in: " << r.diagnosis;
+  }
+}
+
+SwingCase density_case(double rho, double filter) {
+  SwingCase c;
+  c.density = rho;
+  c.filter_time = filter;
+  return c;
+}
+SwingCase stiffness_case(double e, double filter) {
+  SwingCase c;
+  c.youngs_modulus = e;
+  c.filter_time = filter;
+  return c;
 }
 
 TEST(HydrostaticTankValidation, SwingingStemsLoseEnergyToTheFluid) {
-  expect_swing_decays(0.0, 0.0);     // the reference stem
-  expect_swing_decays(3000.0, 0.0);  // heavy
-  expect_swing_decays(0.0, 5e4);     // very soft
+  expect_swing_decays(SwingCase{});              // the reference stem
+  expect_swing_decays(density_case(3000.0, 0));  // heavy
+  expect_swing_decays(stiffness_case(5e4, 0));   // very soft
 }
 
-// KNOWN FAILURES (docs/COUPLING.md, "Not done"): swinging, the very light stem (50 kg/m^3)
-// gains energy 4000-fold in 0.06 s (rotational added inertia is not augmented and
-// M_a = rho0 A l does not cover it), and the very stiff one (1 GPa, omega_1 = 124 rad/s) 50-fold
-// (the filter lag, omega_1 tau = 0.6, makes M_a (a* - a) a negative damping; a 0.4 ms filter
-// brings back the acoustic instability: SphError, stem particle leaving the domain at
-// t = 0.017 s). Enable when the coupling handles them.
-TEST(HydrostaticTankValidation, DISABLED_LightAndStiffStemsSwingStably) {
-  expect_swing_decays(50.0, 0.0);
-  expect_swing_decays(0.0, 1e9);
+// The very light (50 kg/m^3) and very stiff (1 GPa) stems. The light one was unstable
+// (energy x4000 in 0.06 s) without the rotational added inertia (the segments rocking, whose
+// inertia the translational M_a does not raise): with it, it is stable even with the 5 ms
+// filter (without it, the run crawls: IDA takes ever smaller steps). The stiff one (omega_1 = 124
+// rad/s) is unstable with the 5 ms filter (the filter's lag makes M_a (a* - a) a negative damping
+// M_a w^2 tau / (1 + w^2 tau^2), largest near w tau = 1) and the guard stops it; with a 50 ms
+// filter both swing stably.
+TEST(HydrostaticTankValidation, LightAndStiffStemsSwingStablyWithALongFilter) {
+  expect_swing_decays(density_case(50.0, kLongFilter));
+  expect_swing_decays(stiffness_case(1e9, kLongFilter));
+}
+
+TEST(HydrostaticTankValidation, LightStemIsStableWithTheRotationalAddedInertia) {
+  expect_swing_decays(density_case(50.0, 0.005));
+}
+
+TEST(HydrostaticTankValidation, StiffStemWithAShortFilterStopsWithADiagnosis) {
+  SwingCase stiff = stiffness_case(1e9, 0.005);
+  stiff.end = 0.3;
+  expect_stopped_with_diagnosis(stiff);
+}
+
+// The coarsest dp (0.025 m = 2.5 D, the default of xmlcases/stem_in_waves.xml): the envelope
+// of 2 dp = 5 D displaces 32 times the stem's volume, segment mass / artificial added mass =
+// 0.009. With a 5 ms filter the exchange grows ~64 1/s and the guard stops it; with 50 ms the
+// stem swings and loses its energy. A 0.2 m tank (8 x 8 x 14 fluid particles): CI size.
+SwingCase coarsest(double filter) {
+  SwingCase c;
+  c.dp = 0.025;
+  c.width = 0.2;
+  c.filter_time = filter;
+  c.end = 0.3;
+  return c;
+}
+
+TEST(CoarsestStem, SwingsStablyWithALongFilter) {
+  expect_swing_decays(coarsest(kLongFilter));
+}
+
+TEST(CoarsestStem, ShortFilterStopsWithADiagnosis) {
+  expect_stopped_with_diagnosis(coarsest(0.005));
 }
 
 }  // namespace

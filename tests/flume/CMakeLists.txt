@@ -5,8 +5,11 @@
 add_executable(test_flume
   test_flume_units.cpp
   test_flume.cpp
+  test_flume_mdbc_xml.cpp
+  test_absorption.cpp
 )
-target_link_libraries(test_flume PRIVATE GTest::gtest_main kelp_sph kelp_hydro kelp_warnings)
+target_link_libraries(test_flume PRIVATE GTest::gtest_main kelp_sph kelp_hydro kelp_casefile
+                      kelp_warnings)
 gtest_discover_tests(test_flume TEST_FILTER "-*Validation*" PROPERTIES LABELS flume
                      ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(test_flume TEST_FILTER "*Validation*" TEST_SUFFIX _validation

@@ -6,11 +6,14 @@
 //  - Validation (ctest label validation): the CI-size resolution, >= 5 waves at the stem gauge.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdio>
 
 #include "flume_run.hpp"
 #include "hydro/wave_analysis.hpp"
+#include "hydro/wavemaker.hpp"
 
 namespace kelp::flume {
 namespace {
@@ -83,8 +86,12 @@ TEST(Flume, Smoke2DRegularWave) {
 //  - generation gauge x = 0.5 m (0.22 L): height within 5 %, period within 1 %, crest and
 //    trough within 0.05 H of 2nd-order Stokes;
 //  - stem gauge x = 2.28 m (1 L): period within 1 %;
-//  - both: first-harmonic u at mid-depth within 10 % of linear theory for the local elevation
-//    amplitude (the kinematics; the absolute u is low with the height, printed);
+//  - both: first-harmonic u at mid-depth within 10 % of linear theory for the measured wave
+//    field there: incident and reflected first harmonics I, R from a gauge pair 0.25 L apart
+//    (0.5 / 1.07 m and 1.71 / 2.28 m, Goda & Suzuki), u1 = omega cosh(kz)/sinh(kh) |I e^{ikx} -
+//    R e^{-ikx}| (the kinematics; the absolute u is low with the height, printed). With the
+//    local elevation amplitude instead, the beach's reflection alone (Kr ~ 0.045) moves u/eta
+//    by up to +-2 Kr = +-9 % along the flume;
 //  - reflection from the gauges 1.71 / 2.28 m (0.25 L apart): Kr < 0.10;
 //  - mass: no fluid particle lost, total mass unchanged.
 // The stem gauge's height, crest, trough and u against the target wave are printed, not
@@ -94,7 +101,7 @@ TEST(Flume, Validation2DReferenceWave) {
   FlumeRunConfig c;
   c.dp = 0.025;
   c.viscosity = sph::Viscosity::Laminar;
-  c.gauges_x = {0.5, 1.71, 2.28};
+  c.gauges_x = {0.5, 0.5 + 0.25 * kStokes.wavelength(), 1.71, 2.28};
   c.probes_x = {0.5, 2.28};
   const int waves = 5;
   c.t_end = window_start(c, 2.28) + (waves + 1) * kPeriod + 0.05;
@@ -107,7 +114,7 @@ TEST(Flume, Validation2DReferenceWave) {
   std::printf("validation: %zu particles, %ld steps, %.1f s wall\n", r.particles, r.steps,
               r.wall_s);
   const char* names[] = {"generation 0.50 m", "stem 2.28 m"};
-  const std::size_t gauge_of[] = {0, 2};
+  const std::size_t gauge_of[] = {0, 3};
   Measured at[2];
   for (int g = 0; g < 2; ++g) {
     const double x = c.gauges_x[gauge_of[g]];
@@ -135,20 +142,92 @@ TEST(Flume, Validation2DReferenceWave) {
   EXPECT_GE(g1.eta.waves, waves);
   EXPECT_NEAR(g1.eta.period / kPeriod, 1.0, 0.01);
   // Kinematics: the first-harmonic velocity at mid-depth is that of linear theory for the
-  // locally measured first-harmonic elevation, within 10 %, at both gauges. (Against the
+  // measured incident and reflected waves there, within 10 %, at both probes. (Against the
   // target wave it is 8-15 % low at the stem, with the height: docs/WAVES.md.)
-  for (const auto& m : at)
-    EXPECT_NEAR(m.u1 / (std::abs(m.a1) * u_per_a), 1.0, 0.10);
+  auto split_at = [&](std::size_t ga, std::size_t gb, double t0) {
+    const double t1 = t0 + waves * kPeriod;
+    const auto za = hydro::harmonic_fit(r.t, r.eta[ga], kStokes.omega(), 3, t0, t1);
+    const auto zb = hydro::harmonic_fit(r.t, r.eta[gb], kStokes.omega(), 3, t0, t1);
+    return hydro::goda_suzuki(za[1], c.gauges_x[ga], zb[1], c.gauges_x[gb], kStokes.k());
+  };
+  const std::size_t pair_of[2][2] = {{0, 1}, {2, 3}};
+  for (int g = 0; g < 2; ++g) {
+    const double x = c.probes_x[static_cast<std::size_t>(g)];
+    const auto sp = split_at(pair_of[g][0], pair_of[g][1], window_start(c, x));
+    const std::complex<double> e(0, kStokes.k() * x);
+    const double u_pred =
+        u_per_a * std::abs(sp.incident_z * std::exp(e) - sp.reflected_z * std::exp(-e));
+    std::printf(
+        "%s: incident %.4f m, Kr %.3f, u1 %.4f m/s vs linear theory of I and R %.4f m/s "
+        "(%+.1f %%; of the local a1 %+.1f %%)\n",
+        names[g], sp.incident, sp.coefficient(), at[g].u1, u_pred, 100 * (at[g].u1 / u_pred - 1),
+        100 * (at[g].u1 / (std::abs(at[g].a1) * u_per_a) - 1));
+    EXPECT_NEAR(at[g].u1 / u_pred, 1.0, 0.10) << names[g];
+  }
   // Reflection: first harmonics at 1.71 and 2.28 m over the 5 waves at the stem gauge.
-  const double t0 = window_start(c, 2.28), t1 = t0 + waves * kPeriod;
-  const auto z1 = hydro::harmonic_fit(r.t, r.eta[1], kStokes.omega(), 3, t0, t1);
-  const auto z2 = hydro::harmonic_fit(r.t, r.eta[2], kStokes.omega(), 3, t0, t1);
-  const auto split = hydro::goda_suzuki(z1[1], 1.71, z2[1], 2.28, kStokes.k());
+  const auto split = split_at(2, 3, window_start(c, 2.28));
   std::printf("reflection: incident %.4f m, reflected %.4f m, Kr = %.3f\n", split.incident,
               split.reflected, split.coefficient());
   EXPECT_LT(split.coefficient(), 0.10);
   EXPECT_EQ(r.fluid_count1, r.fluid_count0);
   EXPECT_DOUBLE_EQ(r.fluid_mass1, r.fluid_mass0);
+}
+
+// The SPH piston's linear transfer away from the reference wave's kh: a paddle moving as
+// X = A sin(2 omega t) (the frequency of the reference wave's 2nd harmonic; k2 h = 2.89, wave
+// length 0.76 m = 30 dp, Biesel H/S0 = m1 = 1.92) with A = 5 mm and A = 0.8 mm (the size of
+// Madsen's term X2 for the reference wave), 1-period ramp, 2.5 m flume with a beach from
+// 1.5 m, dp = 0.025 m: the first harmonic of the elevation at 0.5, 0.75 and 1.0 m against
+// Biesel's m1 A within 10 % (measured 1.01-1.06 of it; the lattice start and the laminar
+// decay). ~2 x 40 s on one core (label validation).
+TEST(Flume, ValidationPaddleTransferAtTwiceTheWaveFrequency) {
+  struct Harmonic : hydro::PaddleMotion {
+    double amp, omega, ramp;
+    Harmonic(double a, double w, double r) : amp(a), omega(w), ramp(r) {}
+    double displacement(double t) const override {
+      return hydro::half_cosine_ramp(t, ramp) * amp * std::sin(omega * t);
+    }
+    double velocity(double t) const override {
+      return hydro::half_cosine_ramp_rate(t, ramp) * amp * std::sin(omega * t) +
+             hydro::half_cosine_ramp(t, ramp) * amp * omega * std::cos(omega * t);
+    }
+    double target_elevation(double, double) const override { return 0; }
+  };
+  const double w2 = 2 * kStokes.omega();
+  const double k2 = hydro::wave_number(w2, kDepth);
+  const double m1 = hydro::biesel_piston_transfer(k2 * kDepth);
+  for (const double amp : {0.005, 0.0008}) {
+    sph::WaveFlumeSpec<2> spec;
+    spec.depth = kDepth;
+    spec.length = 2.5;
+    spec.beach = {1.5, 2.5, 10, 0};
+    spec.fluid.dp = 0.025;
+    spec.fluid.coefsound = 10;
+    spec.fluid.viscosity = sph::Viscosity::Laminar;
+    spec.fluid.scheme = sph::TimeScheme::Verlet;
+    const double period = 2 * M_PI / w2;
+    auto flume = sph::make_wave_flume<2>(spec, std::make_shared<Harmonic>(amp, w2, period), amp);
+    auto& sim = *flume.sim;
+    sph::GaugeSampler<2> gauge(sim.model(), sim.domain());
+    const std::vector<double> xs = {0.5, 0.75, 1.0};
+    std::vector<double> t;
+    std::vector<std::vector<double>> eta(xs.size());
+    const double t0 = 5 * period, t1 = t0 + 4 * period;
+    for (int k = 0; 0.01 * k <= t1 + 0.02; ++k) {
+      if (k > 0)
+        sim.advance_to(0.01 * k);
+      gauge.bind(sim.particles());
+      t.push_back(0.01 * k);
+      for (std::size_t g = 0; g < xs.size(); ++g)
+        eta[g].push_back(gauge.elevation(sph::Vec<2>(xs[g], 0)) - kDepth);
+    }
+    for (std::size_t g = 0; g < xs.size(); ++g) {
+      const double a = std::abs(hydro::harmonic_fit(t, eta[g], w2, 2, t0, t1)[1]);
+      std::printf("A %.4f m, x %.2f m: amplitude %.5f m, Biesel m1 A %.5f m (ratio %.3f)\n", amp,
+                  xs[g], a, m1 * amp, a / (m1 * amp));
+      EXPECT_NEAR(a / (m1 * amp), 1.0, 0.10) << "A = " << amp << ", x = " << xs[g];
+    }
+  }
 }
 
 }  // namespace

@@ -63,6 +63,7 @@ TEST(FlumeUnits, PaddleAtRestCarriesHydrostaticThrust) {
   struct Still : hydro::PaddleMotion {
     double displacement(double) const override { return 0; }
     double velocity(double) const override { return 0; }
+    double target_elevation(double, double) const override { return 0; }
   };
   WaveFlumeSpec<2> spec;
   spec.depth = 0.2;

@@ -51,6 +51,9 @@ TEST(WaveAnalysis, GodaSuzukiSeparatesIncidentAndReflected) {
   EXPECT_NEAR(r.incident, ai, 1e-10);
   EXPECT_NEAR(r.reflected, ar, 1e-10);
   EXPECT_NEAR(r.coefficient(), ar / ai, 1e-9);
+  // The complex amplitudes: Z(x) = I e^{ikx} + R e^{-ikx} with I = ai, R = ar e^{-i phr}.
+  EXPECT_NEAR(std::abs(r.incident_z - ai), 0.0, 1e-10);
+  EXPECT_NEAR(std::abs(r.reflected_z - std::polar(ar, -phr)), 0.0, 1e-10);
   // Half a wavelength apart the two gauges see the same amplitudes: refused.
   EXPECT_THROW(kh::goda_suzuki(z1[1], 0.0, z2[1], 3.14159265358979323846 / k, k),
                std::invalid_argument);

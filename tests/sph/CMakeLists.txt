@@ -10,6 +10,7 @@ add_executable(test_sph
   test_mdbc.cpp
   test_interaction.cpp
   test_still_water3d.cpp
+  test_sps.cpp
 )
 target_link_libraries(test_sph PRIVATE GTest::gtest_main kelp_sph kelp_warnings)
 target_compile_definitions(test_sph PRIVATE KELP_SPH_TEST_DATA="${KELP_TEST_DATA}/sph")

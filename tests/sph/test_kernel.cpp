@@ -1,10 +1,14 @@
 // Kernel tests: normalisation (radial quadrature and lattice sums) and gradient consistency
-// sum_j V_j (x_j - x_i) (x) grad_i W_ij = I, sum_j V_j grad_i W_ij = 0, in 2D and 3D.
+// sum_j V_j (x_j - x_i) (x) grad_i W_ij = I, sum_j V_j grad_i W_ij = 0, in 2D and 3D; the
+// hydrostatic series of the Fourtakas density diffusion.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "sph/kernel.hpp"
+#include "sph/pair_terms.hpp"
 
 namespace kelp::sph {
 namespace {
@@ -123,6 +127,45 @@ TEST(SphKernel, GradientMatchesDerivativeAndIsAntisymmetric) {
 TEST(SphKernel, SmoothingLength) {
   EXPECT_DOUBLE_EQ(smoothing_length<2>(1.2, 0.01), 1.2 * std::sqrt(2.0) * 0.01);
   EXPECT_DOUBLE_EQ(smoothing_length<3>(1.0, 0.01), std::sqrt(3.0) * 0.01);
+}
+
+}  // namespace
+}  // namespace kelp::sph
+
+namespace kelp::sph {
+namespace {
+
+// The Fourtakas hydrostatic density difference rho0 ((1 + x)^(1/gamma) - 1) by its 8-term
+// binomial series within |x| < kHydrostaticSeriesLimit and by pow beyond: against pow over the
+// whole series range: truncation below 3e-12 relative at the limit (the first neglected term
+// |binomial(1/7, 9)| x^9 over x / 7, 2.9e-12, the rest of the tail smaller) plus the round-off
+// of the reference pow(1 + x) - 1 itself (a few 1e-16 absolute), for both signs of the split
+// form p(+-x) = even +- odd.
+TEST(SphPairTerms, HydrostaticSeriesMatchesPowWithinItsRange) {
+  const Real gamma = 7, inv_gamma = 1 / gamma, rho0 = 1000;
+  const pair::HydrostaticSeries series(inv_gamma);
+  Real worst = 0;
+  for (int i = -1000; i <= 1000; ++i) {
+    const Real x = pair::kHydrostaticSeriesLimit * i / 1000.0 * (1 - 1e-12);
+    if (x == 0)
+      continue;
+    const Real exact = std::pow(1 + x, inv_gamma) - 1;
+    Real odd, even;
+    series.parts(x, odd, even);
+    const Real exact_minus = std::pow(1 - x, inv_gamma) - 1;
+    const Real err = std::max(std::abs((odd + even) - exact), std::abs((even - odd) - exact_minus));
+    worst = std::max(worst, err / std::abs(exact));
+    EXPECT_LE(err, 3e-12 * std::abs(exact) + 1e-15) << "x = " << x;
+  }
+  std::printf("largest relative difference from pow: %.2e\n", worst);
+  // The scalar form switches to pow beyond the limit (B = rho0 c0^2 / gamma, c0 = 10 m/s).
+  const Real b = rho0 * 100 / gamma;
+  for (const Real gx : {-5.0, -1.0, -1e-3, 1e-3, 1.0, 5.0}) {  // x = 0.07 g.x
+    const Real x = rho0 * gx / b;
+    EXPECT_NEAR(pair::hydrostatic_density_difference(rho0, b, inv_gamma, gx),
+                rho0 * (std::pow(1 + x, inv_gamma) - 1), 1e-11 * rho0 * std::abs(x))
+        << "g.x = " << gx;
+  }
 }
 
 }  // namespace

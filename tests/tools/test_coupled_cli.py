@@ -66,7 +66,15 @@ class CoupledCli(unittest.TestCase):
 
         head, c = read_csv(os.path.join(out, "stem_coupling.csv"))
         self.assertEqual(head, ["time_s", "dt_s", "Fx_N", "Fy_N", "Fz_N", "Mx_base_Nm",
-                                "My_base_Nm", "Mz_base_Nm", "power_W", "work_J"])
+                                "My_base_Nm", "Mz_base_Nm", "power_W", "work_J",
+                                "Rx_clamp_N", "Ry_clamp_N", "Rz_clamp_N", "MRx_clamp_Nm",
+                                "MRy_clamp_Nm", "MRz_clamp_Nm"])
+        # The clamp holds the stem at rest against the fluid's push and its own weight.
+        weight = 290.0 * np.pi / 4 * 0.01**2 * L * G
+        half = c[:, 0] > 0.5 * END
+        self.assertAlmostEqual(np.mean(c[half, 12]), -np.mean(c[half, 4]) + weight,
+                               delta=0.02 * abs(np.mean(c[half, 4])))
+        self.assertLess(np.max(np.abs(c[half, 13:16])), 1e-6)  # upright: no clamp moment
         self.assertAlmostEqual(c[-1, 0], END, delta=1e-9)
         np.testing.assert_allclose(np.cumsum(c[:, 1]), c[:, 0], rtol=1e-9)  # one row a step
         late = c[:, 0] > 0.5 * END
