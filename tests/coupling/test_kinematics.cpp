@@ -9,6 +9,7 @@
 #include "coupling/stem_driver.hpp"
 #include "coupling/stem_particles.hpp"
 #include "multibody/reference_stem.hpp"
+#include "rotation.hpp"
 
 namespace kelp::coupling {
 namespace {
@@ -16,16 +17,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRho0 = 1000.0;  // [kg/m^3]
 
-// R(q) written out from the quaternion components (independent of Eigen's conversion).
-Eigen::Matrix3d rotation_by_hand(const Eigen::Quaterniond& q0) {
-  const Eigen::Quaterniond q = q0.normalized();
-  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
-  Eigen::Matrix3d r;
-  r << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),  //
-      2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),   //
-      2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
-  return r;
-}
+using test::rotation_by_hand;
 
 mb::ChainOptions chain_options() {
   mb::ChainOptions o;

@@ -14,6 +14,7 @@
 #include "coupling/stem_particles.hpp"
 #include "coupling/stem_tank.hpp"
 #include "multibody/reference_stem.hpp"
+#include "rotation.hpp"
 #include "sph/mdbc.hpp"
 
 namespace kelp::coupling {
@@ -21,16 +22,7 @@ namespace {
 
 constexpr double kRho0 = 1000.0;  // [kg/m^3]
 
-// R(q) from the quaternion components (independent of Eigen's conversion).
-Eigen::Matrix3d rotation_by_hand(const Eigen::Quaterniond& q0) {
-  const Eigen::Quaterniond q = q0.normalized();
-  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
-  Eigen::Matrix3d r;
-  r << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),  //
-      2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),   //
-      2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
-  return r;
-}
+using test::rotation_by_hand;
 
 // In a chain bent by its first mode, every stem particle's ghost node x + ghost is, in its
 // segment's frame, the mirror image across the nearest stem surface: radially to 2R - r for a

@@ -1,11 +1,28 @@
 // Shared test scenes for tests/sph: 2D still-water tank and 2D dam break, built with the API.
 #pragma once
 
+#include <random>
+
 #include "sph/geometry.hpp"
 #include "sph/mdbc.hpp"
 #include "sph/simulation.hpp"
 
 namespace kelp::sph::test {
+
+// Disturbs a lattice state reproducibly (std::mt19937 with `seed`): positions by up to 0.2 dp,
+// velocities up to 0.5 m/s per component, densities by up to 1 %.
+template <int D>
+void disturb(ParticleSet<D>& p, Real dp, Real rho0, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<Real> u(-1.0, 1.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (int k = 0; k < D; ++k) {
+      p.pos[i][k] += 0.2 * dp * u(rng);
+      p.vel[i][k] = 0.5 * u(rng);
+    }
+    p.rho[i] = rho0 * (1.0 + 0.01 * u(rng));
+  }
+}
 
 // 2D open tank [0, length] x [0, ...], water depth `depth`, 3 boundary layers, hydrostatic
 // initial density for fluid and walls; mDBC ghost offsets of the walls when opt.boundary is

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 
+#include "cases.hpp"
 #include "sph/geometry.hpp"
 #include "sph/interaction.hpp"
 #include "sph/simulation.hpp"
@@ -54,15 +55,7 @@ ParticleSet<D> disturbed_box(Real dp, const Vec<D>& size, Real rho0, Domain<D>& 
   add_box<D>(p, ParticleKind::Fluid, {Vec<D>::Zero(), size}, dp, rho0);
   add_tank<D>(p, {Vec<D>::Zero(), Vec<D>(size + Vec<D>::Constant(dp))}, dp, rho0, 3);
   make_walls_moving(p);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<Real> u(-1.0, 1.0);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (int k = 0; k < D; ++k) {
-      p.pos[i][k] += 0.2 * dp * u(rng);
-      p.vel[i][k] = 0.5 * u(rng);
-    }
-    p.rho[i] = rho0 * (1.0 + 0.01 * u(rng));
-  }
+  test::disturb<D>(p, dp, rho0, 7);
   dom.lo = Vec<D>::Constant(-6 * dp);
   dom.hi = size + Vec<D>::Constant(6 * dp);
   return p;

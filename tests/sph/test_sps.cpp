@@ -169,15 +169,7 @@ ParticleSet<D> disturbed_block(Real dp, const Vec<D>& size, Real rho0, Domain<D>
     if (!is_fluid(k))
       k = ParticleKind::MovingBoundary;
   }
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<Real> u(-1.0, 1.0);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (int k = 0; k < D; ++k) {
-      p.pos[i][k] += 0.2 * dp * u(rng);
-      p.vel[i][k] = 0.5 * u(rng);
-    }
-    p.rho[i] = rho0 * (1.0 + 0.01 * u(rng));
-  }
+  test::disturb<D>(p, dp, rho0, 11);
   dom.lo = Vec<D>::Constant(-6 * dp);
   dom.hi = size + Vec<D>::Constant(6 * dp);
   return p;
