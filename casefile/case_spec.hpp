@@ -45,6 +45,10 @@ struct StemCouplingSpec {
   double added_mass = 1.0;     // [-] artificial added mass / (rho0 A_section l); 0: off
   double filter_time = 0.005;  // [s] smoothing time of the added mass's acceleration
   Stages stages = Stages::CorrectorOnly;
+  // The still-water part of the pressure force: from the particle sums, or exact (the
+  // hydrostatic split of coupling/hydrostatic_split.hpp).
+  enum class Hydrostatic { Particles, Exact };
+  Hydrostatic hydrostatic = Hydrostatic::Particles;
   int line = 0;  // line of <coupling>; 0 when absent (all defaults)
 };
 

@@ -766,6 +766,9 @@ StemCaseSpec build_stem(const Node& n) {
       k.filter_time = real_at(*c, "filter_time");
       k.stages = str_at(*c, "stages") == "each_stage" ? StemCouplingSpec::Stages::EachStage
                                                       : StemCouplingSpec::Stages::CorrectorOnly;
+      k.hydrostatic = str_at(*c, "hydrostatic") == "exact"
+                          ? StemCouplingSpec::Hydrostatic::Exact
+                          : StemCouplingSpec::Hydrostatic::Particles;
       k.line = c->line;
     }
   }

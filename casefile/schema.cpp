@@ -698,6 +698,14 @@ std::vector<ElementDef> build_schema() {
                         "under the mid-step force (exact momentum exchange); each_stage: at the "
                         "predictor and the corrector."),
                    "corrector_only"),
+      with_default(word("hydrostatic", {"particles", "exact"},
+                        "The still-water part of the fluid's pressure force on the stem. "
+                        "particles: all of it from the particle sums; exact: the particles "
+                        "carry only the departure from the still-water pressure rho0 g (h_swl - "
+                        "z) (bed at z = 0), the still-water part is integrated exactly over "
+                        "each segment's wetted faces (the buoyancy a bent stem's kinks lose at "
+                        "a coarse dp; docs/COUPLING.md, \"Hydrostatic split\")."),
+                   "particles"),
   };
   coupling.rules = {RuleDef{K::OnlyWhenWord, "shell_rings", "fill", "shell", ""}};
   s.push_back(coupling);

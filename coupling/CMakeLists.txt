@@ -4,6 +4,7 @@ add_library(kelp_coupling
   stem_driver.cpp
   stem_tank.cpp
   added_mass.cpp
+  hydrostatic_split.cpp
 )
 target_include_directories(kelp_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kelp_coupling PUBLIC kelp_sph kelp_multibody PRIVATE kelp_warnings)

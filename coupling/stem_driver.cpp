@@ -68,14 +68,31 @@ void StemDriver::sum_wrenches(const sph::Rates<3>& latest, const sph::ParticleSe
   force_sum_.setZero();
   power_ = 0.0;
   const auto count = static_cast<std::int64_t>(geometry_.particles.size());
+  std::vector<std::size_t> slots;
+  std::vector<const StemParticle*> owners;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] != sph::ParticleKind::MovingBoundary || p.group[i] != group_)
       continue;
     const std::int64_t local = p.id[i] - first_id_;
     if (local < 0 || local >= count)
       continue;
-    const StemParticle& q = geometry_.particles[static_cast<std::size_t>(local)];
-    const Eigen::Vector3d f = p.mass[i] * latest.acc[i];
+    slots.push_back(i);
+    owners.push_back(&geometry_.particles[static_cast<std::size_t>(local)]);
+  }
+  std::vector<Eigen::Vector3d> reference;
+  if (split_) {
+    std::vector<Eigen::Vector3d> unwrapped(slots.size());
+    for (std::size_t k = 0; k < slots.size(); ++k)
+      unwrapped[k] = world_position(placed_, *owners[k]);
+    reference = reference_particle_forces(p, slots, unwrapped, split_->kernel, split_->domain,
+                                          split_->reference);
+  }
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    const std::size_t i = slots[k];
+    const StemParticle& q = *owners[k];
+    Eigen::Vector3d f = p.mass[i] * latest.acc[i];
+    if (split_)
+      f -= reference[k];
     // Arm from the segment's centre in the placement the force was evaluated in (not p.pos,
     // which may be wrapped across a periodic boundary).
     const Eigen::Vector3d arm = placed_.orientation[q.segment].normalized() * q.body;
@@ -84,6 +101,23 @@ void StemDriver::sum_wrenches(const sph::Rates<3>& latest, const sph::ParticleSe
     force_sum_ += f;
     power_ += f.dot(p.vel[i]);
   }
+  if (split_) {
+    const std::vector<mb::Wrench> exact = exact_hydrostatic_wrenches(
+        chain_->model(), placed_, geometry_.section_area(), split_->reference);
+    for (std::size_t j = 0; j < exact.size(); ++j) {
+      wrenches_[j].force += exact[j].force;
+      wrenches_[j].torque += exact[j].torque;
+      force_sum_ += exact[j].force;
+      power_ += exact[j].force.dot(placed_.velocity[j]) +
+                exact[j].torque.dot(placed_.angular_velocity[j]);
+    }
+  }
+}
+
+void StemDriver::enable_hydrostatic_split(const sph::KernelFunction<3>& kernel,
+                                          const sph::Domain<3>& domain,
+                                          const HydrostaticReference& reference) {
+  split_ = Split{kernel, domain, reference};
 }
 
 void StemDriver::place(const mb::ChainState& state, sph::ParticleSet<3>& p) const {
@@ -216,7 +250,18 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
 void StemDriver::check_growth(double t) {
   if (!guard.enabled)
     return;
-  const double energy = chain_->kinetic_energy() + chain_->elastic_energy();
+  // With the hydrostatic split the buoyancy restores the stem (often far more than its
+  // bending stiffness): its potential, and the weight's, relative to the first check, so that
+  // the energy does not dip to the elastic part at every turning point of a swing.
+  double energy = chain_->kinetic_energy() + chain_->elastic_energy();
+  if (split_) {
+    const double potential = chain_->load_potential_energy() +
+                             buoyancy_potential(chain_->model(), chain_->state(),
+                                                geometry_.section_area(), split_->reference);
+    if (guard_window_energy_ < 0.0)
+      guard_potential_start_ = potential;
+    energy += potential - guard_potential_start_;
+  }
   if (guard_window_energy_ < 0.0) {
     guard_window_start_ = t;
     guard_window_energy_ = energy;

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "coupling/added_mass.hpp"
+#include "coupling/hydrostatic_split.hpp"
 #include "coupling/stem_particles.hpp"
 #include "multibody/chain_system.hpp"
 #include "sph/simulation.hpp"
@@ -59,7 +61,10 @@ struct StemGuardOptions {
   double window = 0.02;            // [s]
   double growth_per_window = 1.5;  // [-] energy ratio across one window
   int windows = 4;                 // consecutive growing windows that stop the run
-  double floor_speed = 1e-3;       // [m/s] energies below 1/2 m_stem floor_speed^2 are ignored
+  // [m/s] energies below 1/2 m_stem floor_speed^2 are ignored: the response of a stem at rest
+  // to the start-up pressure transients (growing from round-off, 1e-10 -> 1e-2 N in 0.06 s in
+  // the short flume) moves it at a few mm/s and grows as fast as an instability.
+  double floor_speed = 1e-2;
 };
 
 // Thrown by StemDriver when its guard trips: the stem, the time, the energy growth, the likely
@@ -116,6 +121,15 @@ class StemDriver : public sph::BoundaryDriver<3> {
   // the first evaluation has the offsets. Returns the number of particles given an offset.
   std::size_t enable_mdbc_ghosts(double max_depth, sph::ParticleSet<3>& p);
   bool mdbc_ghosts() const { return !ghost_body_.empty(); }
+  // The hydrostatic split (coupling/hydrostatic_split.hpp): from now on the chain receives
+  // the particles' force minus their SPH force of `reference` (reference_particle_forces, with
+  // the fluid's kernel and domain) plus the exact wrench of `reference` on each segment
+  // (exact_hydrostatic_wrenches, section geometry().section_area()). The fluid still feels the
+  // particles as before; the exchange then differs from Newton's third law by the difference
+  // of the two hydrostatic parts (the SPH's discretisation error of the still-water force).
+  void enable_hydrostatic_split(const sph::KernelFunction<3>& kernel, const sph::Domain<3>& domain,
+                                const HydrostaticReference& reference);
+  bool hydrostatic_split() const { return split_.has_value(); }
   // The stability guard (StemGuardOptions); set before the run.
   StemGuardOptions guard;
 
@@ -143,11 +157,18 @@ class StemDriver : public sph::BoundaryDriver<3> {
   std::vector<CouplingRecord> records_;
   std::shared_ptr<ArtificialAddedMass> added_mass_;
   double added_mass_filter_time_ = 0.0;
+  struct Split {
+    sph::KernelFunction<3> kernel;
+    sph::Domain<3> domain;
+    HydrostaticReference reference;
+  };
+  std::optional<Split> split_;
   std::vector<Eigen::Vector3d> ghost_body_;  // per geometry particle, body frame (mDBC), or empty
   // Guard state: energy and time at the start of the current window, and the energies at the
   // starts of the consecutive growing windows so far (the oldest first).
   double guard_window_start_ = 0.0;
   double guard_window_energy_ = -1.0;
+  double guard_potential_start_ = 0.0;  // hydrostatic split: potential at the first check
   std::vector<std::pair<double, double>> guard_growing_;  // (time, energy)
 };
 

@@ -113,6 +113,8 @@ StemTank make_stem_tank(StemTankSpec spec) {
     still.velocity = [](sph::Real) { return Vec<3>::Zero().eval(); };
     tank.sim->set_motion(spec.wall_group, still);
   }
+  if (spec.hydrostatic_split)
+    tank.driver->enable_hydrostatic_split(fm.kernel, dom, {spec.fluid.rho0, g, spec.depth});
   tank.sim->add_driver(tank.driver);
   return tank;
 }

@@ -36,6 +36,9 @@ struct StemTankSpec {
   // Also a rotational added inertia (envelope_rotational_inertia, same coefficient), added to
   // the segments' inertia and compensated with the filtered angular acceleration.
   bool rotational_added_inertia = true;
+  // The hydrostatic split (StemDriver::enable_hydrostatic_split) with the still-water
+  // reference of the tank (surface at z = depth).
+  bool hydrostatic_split = false;
 };
 
 struct StemTank {

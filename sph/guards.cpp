@@ -55,9 +55,29 @@ bool finite(const Vec<D>& v) {
 
 SphError::SphError(Diagnosis d) : std::runtime_error(compose(d)), diag_(std::move(d)) {}
 
+namespace {
+
+// The first slot in [0, n) for which bad(i) holds, or n: a parallel scan (the diagnosis
+// itself then runs serially from that slot, so its message is the serial scan's).
+template <typename Bad>
+std::size_t first_bad(std::size_t n, Bad bad) {
+  const auto ns = static_cast<std::ptrdiff_t>(n);
+  std::ptrdiff_t first = ns;
+#pragma omp parallel for schedule(static) reduction(min : first)
+  for (std::ptrdiff_t i = 0; i < ns; ++i) {
+    if (i < first && bad(static_cast<std::size_t>(i)))
+      first = i;
+  }
+  return static_cast<std::size_t>(first);
+}
+
+}  // namespace
+
 template <int D>
 void check_rates(const ParticleSet<D>& p, const Rates<D>& r, const StepContext& ctx) {
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const std::size_t from = first_bad(
+      p.size(), [&](std::size_t i) { return !finite<D>(r.acc[i]) || !std::isfinite(r.drho[i]); });
+  for (std::size_t i = from; i < p.size(); ++i) {
     if (!finite<D>(r.acc[i]) || !std::isfinite(r.drho[i])) {
       // A non-finite state spreads to every neighbour's rates: name its source if there is one.
       for (std::size_t k = 0; k < p.size(); ++k) {
@@ -101,7 +121,16 @@ void check_dt(const ParticleSet<D>& p, const Rates<D>& r, const FluidModel<D>& m
 
 template <int D>
 void check_state(const ParticleSet<D>& p, const Domain<D>& domain, const StepContext& ctx) {
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  const std::size_t from = first_bad(p.size(), [&](std::size_t i) {
+    if (!finite<D>(p.pos[i]) || !finite<D>(p.vel[i]) || !std::isfinite(p.rho[i]) || !(p.rho[i] > 0))
+      return true;
+    for (int k = 0; k < D; ++k) {
+      if (!domain.periodic[k] && (p.pos[i][k] < domain.lo[k] || p.pos[i][k] > domain.hi[k]))
+        return true;
+    }
+    return false;
+  });
+  for (std::size_t i = from; i < p.size(); ++i) {
     const char* bad = nullptr;
     if (!finite<D>(p.pos[i])) {
       bad = "non-finite position";

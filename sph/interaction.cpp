@@ -2,12 +2,15 @@
 //
 // Default: each pair once. A Verlet list (pairs k < j within 2h + skin, no boundary-boundary
 // pairs, rows in cell order) is built with its own cell grid and reused while no particle has
-// moved more than skin/2. Per row: filter r^2 < 4h^2 with branch-free compaction, gather the
-// kept neighbours' single-precision records (CompactRecord; positions stay double) into double
-// structure-of-arrays buffers, the pair terms for both particles as a branch-free element-wise
-// map (vectorised; AVX2 clone on CPUs that have it), then the row's sums and the neighbours'
-// scattered into per-thread accumulators, reduced in thread order: results depend on the
-// thread count at round-off level only.
+// moved more than skin/2. Per row (pair_once_rows): (1) filter: r^2 of every listed candidate
+// (four position records per vector step), then a branch-free compaction of the list indices
+// within 2h; (2) gather the kept neighbours' records (PassRecord: double position, single-
+// precision fields, one cache line) into double structure-of-arrays buffers, four records per
+// vector load and transpose; (3) the pair terms for both particles as a branch-free
+// element-wise map (vectorised; AVX-512 and AVX2 clones on CPUs that have them), with the row
+// particle's sums reduced in the map; (4) the neighbours' terms scattered into per-thread
+// accumulators, reduced in thread order: results depend on the thread count at round-off
+// level only.
 //
 // Deterministic: every particle sums its own pairs (each pair from both sides), candidates
 // from the caller's cell grid: per particle, (1) r^2 of each run of candidate slots of the
@@ -23,17 +26,21 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
 #include "sph/pair_terms.hpp"
 
-// The pair-once rows are compiled twice, for x86-64-v3 (AVX2, FMA) and the baseline, and the
-// loader picks one by the CPU (GCC function multiversioning): vector width without
-// instruction-set flags in the build. Results then differ between CPU kinds at round-off
-// level; all threads of a run use the same clone.
+// The pair-once rows are compiled three times, for x86-64-v4 (AVX-512), x86-64-v3 (AVX2, FMA)
+// and the baseline, and the loader picks one by the CPU (GCC function multiversioning): vector
+// width without instruction-set flags in the build. Results then differ between CPU kinds at
+// round-off level; all threads of a run use the same clone. The map and the distance pass ask
+// for 8 lanes (simdlen), which the AVX-512 clone gets as one 512-bit vector of doubles (GCC
+// otherwise keeps to 256 bits there).
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(KELP_SPH_NO_CLONES)
-#define KELP_SPH_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#define KELP_SPH_CLONES \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 // The pair-term map is inlined into each clone, so it is compiled for the clone's target.
 #define KELP_SPH_INLINE __attribute__((always_inline)) inline
 #else
@@ -481,44 +488,186 @@ void compute_rates_per_particle(const ParticleSet<D>& p, const CellGrid<D>& grid
 
 // ---- The default pass: each pair once, from a Verlet list with a skin ----
 
+// Per-thread scratch of the pair-once rows: one row's listed candidates and kept pairs,
+// structure of arrays.
+template <int D>
+struct RowBuffer {
+  std::vector<Real> cand_r2;           // r^2 of each listed candidate (step 1a)
+  std::vector<std::uint32_t> j;        // kept neighbours: list indices (step 1b), then padding
+  std::array<std::vector<Real>, D> x;  // x_ij of the kept pairs (step 2; periodic rows: 1)
+  std::array<std::vector<Real>, D> v;  // v_ij (step 2)
+  std::vector<Real> m, rho, press, inv_rho, tensile, fluid;  // neighbour fields (step 2)
+  std::vector<Real> r2;                                      // r^2 (Fourtakas fix-up)
+  std::array<std::vector<Real>, D> t_f;  // per-pair terms for the neighbours (step 3)
+  std::vector<Real> t_dj, t_xh;
+
+  void reserve(std::size_t n) {
+    if (j.size() >= n)
+      return;
+    n = std::max<std::size_t>(n, 2 * j.size());
+    j.resize(n);
+    for (int a = 0; a < D; ++a) {
+      x[a].resize(n);
+      v[a].resize(n);
+      t_f[a].resize(n);
+    }
+    for (auto* u : {&cand_r2, &m, &rho, &press, &inv_rho, &tensile, &fluid, &r2, &t_dj, &t_xh})
+      u->resize(n);
+  }
+};
+
+// The row particle's sums over its row (acceleration, density rate, viscous maximum).
+template <int D>
+struct RowSums {
+  Real acc[D];
+  Real drho, visc;
+};
+
 // Per-particle constants of the row particle i of the pair-once map.
 struct RowParticle {
   Real rho, press, inv_rho, tensile, mass, fluid;
 };
 
-// The terms of the n kept pairs (i, j) of one row, for both particles (loop 3 of the pair-once
-// pass), as an element-wise map the compiler vectorises: F = dv_i/dt per unit m_j (so
-// a_i += m_j F, a_j -= m_i F), t_drho (i) and t_drho_j (j), t_vr = |v_ij.x_ij|/(r^2 + eta^2).
-// Density diffusion acts in fluid-fluid pairs only. Returns whether a Fourtakas argument
-// needs the exact pow (fixed up by the caller).
+// Squared norm of x_ij, in one fixed order, so that the filter (step 1) and the pair terms
+// (step 3) get the same r^2 from the same x_ij.
+template <int D>
+KELP_SPH_INLINE Real squared_norm(Real x0, Real x1, Real x2) {
+  Real r2 = x0 * x0 + x1 * x1;
+  if constexpr (D == 3)
+    r2 += x2 * x2;
+  return r2;
+}
+
+// The kept pairs of a row are padded to a multiple of kLanes (one AVX-512 vector of doubles)
+// with the pair (i, i), whose x_ij = v_ij = 0 give pair terms that are exactly zero (the
+// scatter skips them): the gather works on whole groups of four, the map has no remainder.
+constexpr std::size_t kLanes = 8;
+
+// Vector types of the gather (GCC/Clang vector extensions, compiled for each clone's target).
+using Double4 = Real __attribute__((vector_size(32)));
+using Float8 = float __attribute__((vector_size(32)));
+
+// Vector helpers; vectors pass by reference (by value, GCC warns that the ABI of 32-byte
+// vectors differs without AVX, which the baseline clone is compiled for).
+// One record (32 bytes) as one vector.
+template <class V, class T>
+KELP_SPH_INLINE void load_vector(const T* from, V& v) {
+  static_assert(sizeof(V) == sizeof(T), "one record per vector");
+  std::memcpy(&v, from, sizeof v);
+}
+KELP_SPH_INLINE void store(Real* to, const Double4& v) {
+  std::memcpy(to, &v, sizeof v);
+}
+// Float lanes 0-3 (low) and 4-7 (high) of w, widened to double.
+KELP_SPH_INLINE void widen(const Float8& w, Double4& low, Double4& high) {
+  low = __builtin_convertvector(__builtin_shufflevector(w, w, 0, 1, 2, 3), Double4);
+  high = __builtin_convertvector(__builtin_shufflevector(w, w, 4, 5, 6, 7), Double4);
+}
+
+// The position records (x, y, z, fluid) of four particles: 4 x 4 doubles transposed, col[a] =
+// coordinate a of the four (col[3]: their fluid flags).
+template <int D>
+KELP_SPH_INLINE void load_positions(const PassRecord<D>* rec, std::uint32_t j0, std::uint32_t j1,
+                                    std::uint32_t j2, std::uint32_t j3, Double4 (&col)[4]) {
+  Double4 p0, p1, p2, p3;
+  load_vector(&rec[j0].position, p0);
+  load_vector(&rec[j1].position, p1);
+  load_vector(&rec[j2].position, p2);
+  load_vector(&rec[j3].position, p3);
+  const Double4 even01 = __builtin_shufflevector(p0, p1, 0, 4, 2, 6);  // x0 x1 z0 z1
+  const Double4 odd01 = __builtin_shufflevector(p0, p1, 1, 5, 3, 7);   // y0 y1 f0 f1
+  const Double4 even23 = __builtin_shufflevector(p2, p3, 0, 4, 2, 6);
+  const Double4 odd23 = __builtin_shufflevector(p2, p3, 1, 5, 3, 7);
+  col[0] = __builtin_shufflevector(even01, even23, 0, 1, 4, 5);
+  col[1] = __builtin_shufflevector(odd01, odd23, 0, 1, 4, 5);
+  col[2] = __builtin_shufflevector(even01, even23, 2, 3, 6, 7);
+  col[3] = __builtin_shufflevector(odd01, odd23, 2, 3, 6, 7);
+}
+
+// Step 2 of the pair-once rows: the kept neighbours' fields into structure-of-arrays double
+// buffers, four neighbours at a time: one vector load per record (PositionRecord,
+// CompactRecord), then a transpose (records in, one field per vector out, lane u =
+// neighbour k + u). Scalar loads of each field instead cost ~2x the time (the AVX2 clone has
+// no cheap gathers, and GCC emulates them element by element). x_ij = x_i - x_j from the double
+// positions, exactly as in the filter (periodic rows: the filter stored the minimum-image x_ij). n:
+// a multiple of kLanes.
+template <int D, bool Periodic>
+KELP_SPH_INLINE void gather_row(RowBuffer<D>& b, std::size_t n, const NeighbourList<D>& list,
+                                const Real (&xi)[D], const Real (&vi)[D], Real rho0) {
+  const std::uint32_t* __restrict jn = b.j.data();
+  const PassRecord<D>* __restrict rec = list.record.data();
+  for (std::size_t k = 0; k < n; k += 4) {
+    const std::uint32_t j0 = jn[k], j1 = jn[k + 1], j2 = jn[k + 2], j3 = jn[k + 3];
+    Double4 col[4];
+    load_positions(rec, j0, j1, j2, j3, col);
+    // Records (v0, v1, v2, rho_dev, press, inv_rho, tensile, mass): 4 x 8 floats transposed
+    // within each half of the vector, w[f] = field f | field f + 4, widened to double.
+    Float8 r0, r1, r2, r3;
+    load_vector(&rec[j0].fields, r0);
+    load_vector(&rec[j1].fields, r1);
+    load_vector(&rec[j2].fields, r2);
+    load_vector(&rec[j3].fields, r3);
+    const Float8 u0 = __builtin_shufflevector(r0, r1, 0, 8, 1, 9, 4, 12, 5, 13);
+    const Float8 u1 = __builtin_shufflevector(r0, r1, 2, 10, 3, 11, 6, 14, 7, 15);
+    const Float8 u2 = __builtin_shufflevector(r2, r3, 0, 8, 1, 9, 4, 12, 5, 13);
+    const Float8 u3 = __builtin_shufflevector(r2, r3, 2, 10, 3, 11, 6, 14, 7, 15);
+    const Float8 w[4] = {__builtin_shufflevector(u0, u2, 0, 1, 8, 9, 4, 5, 12, 13),
+                         __builtin_shufflevector(u0, u2, 2, 3, 10, 11, 6, 7, 14, 15),
+                         __builtin_shufflevector(u1, u3, 0, 1, 8, 9, 4, 5, 12, 13),
+                         __builtin_shufflevector(u1, u3, 2, 3, 10, 11, 6, 7, 14, 15)};
+    Double4 field[8];  // v0, v1, v2, rho_dev, press, inv_rho, tensile, mass
+    for (int f = 0; f < 4; ++f)
+      widen(w[f], field[f], field[f + 4]);
+    for (int a = 0; a < D; ++a) {
+      if constexpr (!Periodic)
+        store(b.x[a].data() + k, xi[a] - col[a]);
+      store(b.v[a].data() + k, vi[a] - field[a]);
+    }
+    store(b.fluid.data() + k, col[3]);
+    store(b.rho.data() + k, rho0 + field[3]);
+    store(b.press.data() + k, field[4]);
+    store(b.inv_rho.data() + k, field[5]);
+    store(b.tensile.data() + k, field[6]);
+    store(b.m.data() + k, field[7]);
+  }
+}
+
+// Step 3: the terms of the n kept pairs (i, j) of one row, for both particles, as an
+// element-wise map over the buffers of step 2 that the compiler vectorises: F = dv_i/dt per
+// unit m_j (so a_i += m_j F, a_j -= m_i F) and t_dj (drho_j/dt) into buffers for the scatter;
+// the row particle's sum of m_j F, its density rate and its viscous maximum max |v_ij.x_ij|/
+// (r^2 + eta^2) as reductions of the map into `row` (lane order fixed by the code, so the
+// same for any thread count; a scalar sum loop was latency-bound on the additions). Density
+// diffusion acts in fluid-fluid pairs only. Returns whether a Fourtakas argument needs the
+// exact pow (fixed up by the caller).
 template <int D, bool Cubic, bool Laminar, DensityDiffusion Diff>
-KELP_SPH_INLINE bool pair_once_terms(PairBuffer<D>& b, std::size_t n, const PassConstants c,
-                                     const Vec<D> g, const RowParticle s) {
-  const Real* __restrict x0 = b.x[0].data();
-  const Real* __restrict x1 = b.x[1].data();
-  const Real* __restrict x2 = b.x[D - 1].data();
-  const Real* __restrict v0 = b.v[0].data();
-  const Real* __restrict v1 = b.v[1].data();
-  const Real* __restrict v2 = b.v[D - 1].data();
-  const Real* __restrict r2a = b.r2.data();
+KELP_SPH_INLINE bool pair_once_terms(RowBuffer<D>& b, std::size_t n, const PassConstants c,
+                                     const Vec<D> g, const RowParticle s, RowSums<D>& row) {
+  const Real* __restrict bx0 = b.x[0].data();
+  const Real* __restrict bx1 = b.x[1].data();
+  const Real* __restrict bx2 = b.x[D - 1].data();
+  const Real* __restrict bv0 = b.v[0].data();
+  const Real* __restrict bv1 = b.v[1].data();
+  const Real* __restrict bv2 = b.v[D - 1].data();
   const Real* __restrict ma = b.m.data();
   const Real* __restrict rhoa = b.rho.data();
   const Real* __restrict pa = b.press.data();
   const Real* __restrict ira = b.inv_rho.data();
   const Real* __restrict ta = b.tensile.data();
   const Real* __restrict fa = b.fluid.data();
-  Real* __restrict t_di = b.t_drho.data();
-  Real* __restrict t_dj = b.t_drho_j.data();
-  Real* __restrict t_f0 = b.t_a[0].data();
-  Real* __restrict t_f1 = b.t_a[1].data();
-  Real* __restrict t_f2 = b.t_a[D - 1].data();
-  Real* __restrict t_vr = b.t_vr.data();
+  Real* __restrict t_r2 = b.r2.data();
+  Real* __restrict t_dj = b.t_dj.data();
+  Real* __restrict t_f0 = b.t_f[0].data();
+  Real* __restrict t_f1 = b.t_f[1].data();
+  Real* __restrict t_f2 = b.t_f[D - 1].data();
   Real* __restrict t_xh = b.t_xh.data();
   const Real g0 = g[0], g1 = g[1], g2 = g[D - 1];
-  Real big = 0;
-#pragma omp simd reduction(max : big)
+  Real big = 0, vmax = 0, di_sum = 0, a0 = 0, a1 = 0, a2 = 0;
+#pragma omp simd simdlen(8) reduction(max : big, vmax) reduction(+ : di_sum, a0, a1, a2)
   for (std::size_t k = 0; k < n; ++k) {
-    const Real r2 = r2a[k];
+    const Real x0 = bx0[k], x1 = bx1[k], xd = D == 3 ? bx2[k] : 0.0;
+    const Real v0 = bv0[k], v1 = bv1[k], vd = D == 3 ? bv2[k] : 0.0;
+    const Real r2 = squared_norm<D>(x0, x1, xd);
     const Real r = std::sqrt(r2);
     const Real q = r * c.inv_h;
     const Real rho_j = rhoa[k];
@@ -543,11 +692,9 @@ KELP_SPH_INLINE bool pair_once_terms(PairBuffer<D>& b, std::size_t n, const Pass
       const Real a = 1.0 - 0.5 * q;
       f = -5.0 * c.alpha * a * a * a * c.inv_h2;
     }
-    const Real xd = D == 3 ? x2[k] : 0.0;
-    const Real vd = D == 3 ? v2[k] : 0.0;
-    const Real gx0 = f * x0[k], gx1 = f * x1[k], gx2 = f * xd;
+    const Real gx0 = f * x0, gx1 = f * x1, gx2 = f * xd;
     const Real m_j = ma[k];
-    const Real vg = v0[k] * gx0 + v1[k] * gx1 + (D == 3 ? vd * gx2 : 0.0);
+    const Real vg = v0 * gx0 + v1 * gx1 + (D == 3 ? vd * gx2 : 0.0);
     Real di = m_j * vg, dj = s.mass * vg;
     const Real inv_rho_j = ira[k];
     if constexpr (Diff != DensityDiffusion::None) {
@@ -556,7 +703,7 @@ KELP_SPH_INLINE bool pair_once_terms(PairBuffer<D>& b, std::size_t n, const Pass
       if constexpr (Diff == DensityDiffusion::Fourtakas) {
         // Series branch of pair::hydrostatic_density_difference for x_ji and x_ij = -x_ji;
         // |x| >= the series limit is fixed up by the caller.
-        const Real g_dot_xji = -(g0 * x0[k] + g1 * x1[k] + (D == 3 ? g2 * xd : 0.0));
+        const Real g_dot_xji = -(g0 * x0 + g1 * x1 + (D == 3 ? g2 * xd : 0.0));
         const Real xh = c.rho0_over_b * g_dot_xji;
         Real odd, even;
         c.series.parts(xh, odd, even);
@@ -564,6 +711,7 @@ KELP_SPH_INLINE bool pair_once_terms(PairBuffer<D>& b, std::size_t n, const Pass
         rho_h_ij = c.rho0 * (even - odd);
         const Real xh_kept = both_fluid ? xh : 0.0;
         t_xh[k] = xh_kept;
+        t_r2[k] = r2;
         big = std::max(big, std::abs(xh_kept));
       }
       // pair::density_diffusion for i and for j (x_ij . grad_j W_ji = x_ji . grad_i W_ij).
@@ -579,25 +727,36 @@ KELP_SPH_INLINE bool pair_once_terms(PairBuffer<D>& b, std::size_t n, const Pass
       const Real f2 = w_over_wdp * w_over_wdp;
       coef += f2 * f2 * (s.tensile + ta[k]);
     }
-    const Real vdotx = v0[k] * x0[k] + v1[k] * x1[k] + (D == 3 ? vd * xd : 0.0);
+    const Real vdotx = v0 * x0 + v1 * x1 + (D == 3 ? vd * xd : 0.0);
     Real l0 = 0, l1 = 0, l2 = 0;
     if constexpr (Laminar) {
       const Real lf = 4.0 * c.nu * (f * r2) * inv_r2_eta2 * inv_db;
-      l0 = lf * v0[k];
-      l1 = lf * v1[k];
+      l0 = lf * v0;
+      l1 = lf * v1;
       l2 = lf * vd;
     } else {
       const Real pi_ij = -c.alpha_c0_h * (vdotx * inv_r2_eta2) * inv_db;
       coef += vdotx < 0 ? pi_ij : 0.0;
     }
-    t_di[k] = di;
+    di_sum += di;
     t_dj[k] = dj;
-    t_f0[k] = l0 - coef * gx0;
-    t_f1[k] = l1 - coef * gx1;
-    if constexpr (D == 3)
-      t_f2[k] = l2 - coef * gx2;
-    t_vr[k] = std::abs(vdotx) * inv_r2_eta2;
+    const Real f0 = l0 - coef * gx0, f1 = l1 - coef * gx1, f2 = l2 - coef * gx2;
+    t_f0[k] = f0;
+    t_f1[k] = f1;
+    a0 += m_j * f0;
+    a1 += m_j * f1;
+    if constexpr (D == 3) {
+      t_f2[k] = f2;
+      a2 += m_j * f2;
+    }
+    vmax = std::max(vmax, std::abs(vdotx) * inv_r2_eta2);
   }
+  row.acc[0] = a0;
+  row.acc[1] = a1;
+  if constexpr (D == 3)
+    row.acc[D - 1] = a2;
+  row.drho = di_sum;
+  row.visc = vmax;
   return Diff == DensityDiffusion::Fourtakas && !(big < pair::kHydrostaticSeriesLimit);
 }
 
@@ -617,7 +776,7 @@ struct SumView {
 // difference exact - series, added to both particles' density rates (density_diffusion is
 // linear in rho_h).
 template <int D, bool Cubic>
-void fourtakas_fixup(const PairBuffer<D>& b, std::size_t n, const PassConstants c,
+void fourtakas_fixup(const RowBuffer<D>& b, std::size_t n, const PassConstants c,
                      const RowParticle s, Real& drho_i, const SumView<D> out) {
   for (std::size_t k = 0; k < n; ++k) {
     const Real xh = b.t_xh[k];
@@ -649,110 +808,113 @@ void fourtakas_fixup(const PairBuffer<D>& b, std::size_t n, const PassConstants 
   }
 }
 
-// The rows [row_lo, row_hi) of the list: filter (r^2 < 4h^2 of the listed pairs), gather,
-// pair terms, then the sums for the row particle and the scattered sums for its neighbours.
+// The rows [row_lo, row_hi) of the list. Per row: (1) filter: r^2 of every listed candidate
+// (1a, a distance pass into a contiguous array), then a branch-free compaction of the list
+// indices of those within 2h (1b; writing x_ij there as well costs more than recomputing it in
+// the gather) and the padding; (2) gather; (3) pair terms and the row particle's sums;
+// (4) the neighbours' terms scattered into the thread's sums.
 template <int D, bool Cubic, bool Laminar, DensityDiffusion Diff>
 KELP_SPH_CLONES long pair_once_rows(std::size_t row_lo, std::size_t row_hi,
                                     const NeighbourList<D>& list, const PassConstants c,
-                                    const Vec<D> g, bool periodic, PairBuffer<D>& buf,
+                                    const Vec<D> g, bool periodic, RowBuffer<D>& buf,
                                     SumView<D> out) {
   long kept = 0;
   const CellGrid<D>& grid = *list.grid;
+  const PassRecord<D>* __restrict rec = list.record.data();
   for (std::size_t i = row_lo; i < row_hi; ++i) {
     const std::size_t e0 = list.start[i], e1 = list.start[i + 1];
     if (e0 == e1)
       continue;
-    buf.reserve(e1 - e0);
-    const Real* xs = list.pos_flat.data();
-    const CompactRecord<D>* rec = list.compact.data();
+    const std::size_t len = e1 - e0;
+    buf.reserve(len + kLanes);
     Real xi[D];
     for (int a = 0; a < D; ++a)
-      xi[a] = xs[D * i + static_cast<std::size_t>(a)];
-    // 1. filter: x_ij, r^2 of the listed pairs, branch-free compaction of those within 2h
+      xi[a] = rec[i].position.x[a];
+    // 1. filter: r^2 of the listed candidates, compaction of the list indices within 2h
     std::size_t m = 0;
-    std::size_t* jb = buf.j.data();
-    Real* r2b = buf.r2.data();
-    const std::uint32_t* nb = list.nbr.data();
-    if (periodic) {
+    std::uint32_t* __restrict jn = buf.j.data();
+    const std::uint32_t* __restrict nb = list.nbr.data() + e0;
+    if (periodic) {  // minimum image: x_ij kept for the map
       Vec<D> xv;
       for (int a = 0; a < D; ++a)
         xv[a] = xi[a];
-      for (std::size_t e = e0; e < e1; ++e) {
+      for (std::size_t e = 0; e < len; ++e) {
         const std::size_t j = nb[e];
         Vec<D> xj;
         for (int a = 0; a < D; ++a)
-          xj[a] = xs[D * j + static_cast<std::size_t>(a)];
+          xj[a] = rec[j].position.x[a];
         const Vec<D> d = grid.displacement(xv, xj);
         for (int a = 0; a < D; ++a)
           buf.x[a][m] = d[a];
-        jb[m] = j;
-        r2b[m] = d.squaredNorm();
-        m += r2b[m] < c.support2 ? 1 : 0;
+        jn[m] = nb[e];
+        m += squared_norm<D>(d[0], d[1], d[D - 1]) < c.support2 ? 1 : 0;
       }
     } else {
-      for (std::size_t e = e0; e < e1; ++e) {
+      // 1a. distance pass over all candidates, four at a time (one vector load per position
+      // record, transposed), into a contiguous array
+      Real* __restrict cand = buf.cand_r2.data();
+      const Real xi0 = xi[0], xi1 = xi[1], xi2 = xi[D - 1];
+      std::size_t e = 0;
+      for (; e + 4 <= len; e += 4) {
+        Double4 col[4];
+        load_positions(rec, nb[e], nb[e + 1], nb[e + 2], nb[e + 3], col);
+        const Double4 d0 = xi0 - col[0], d1 = xi1 - col[1], d2 = xi2 - col[2];
+        Double4 r2 = d0 * d0 + d1 * d1;
+        if constexpr (D == 3)
+          r2 += d2 * d2;
+        store(cand + e, r2);
+      }
+      for (; e < len; ++e) {
         const std::size_t j = nb[e];
-        Real r2 = 0;
-        for (int a = 0; a < D; ++a) {
-          const Real d = xi[a] - xs[D * j + static_cast<std::size_t>(a)];
-          buf.x[a][m] = d;
-          r2 += d * d;
-        }
-        jb[m] = j;
-        r2b[m] = r2;
-        m += r2 < c.support2 ? 1 : 0;
+        const Real d0 = xi0 - rec[j].position.x[0];
+        const Real d1 = xi1 - rec[j].position.x[1];
+        const Real d2 = D == 3 ? xi2 - rec[j].position.x[D - 1] : 0.0;
+        cand[e] = squared_norm<D>(d0, d1, d2);
+      }
+      // 1b. branch-free compaction of the kept list indices
+      for (std::size_t u = 0; u < len; ++u) {
+        jn[m] = nb[u];
+        m += cand[u] < c.support2 ? 1 : 0;
       }
     }
     if (m == 0)
       continue;
     kept += static_cast<long>(m);
-    // 2. gather the kept neighbours' fields (single-precision records, widened to double)
-    const CompactRecord<D>& pi = rec[i];
-    Real v_row[D];
+    // 2. gather, 3. pair terms
+    const CompactRecord<D>& pi = rec[i].fields;
+    Real vi[D];
     for (int a = 0; a < D; ++a)
-      v_row[a] = pi.v[a];
-    for (std::size_t k = 0; k < m; ++k) {
-      const CompactRecord<D>& pj = rec[jb[k]];
+      vi[a] = pi.v[a];
+    const RowParticle s{c.rho0 + Real(pi.rho_dev), pi.press, pi.inv_rho, pi.tensile, pi.mass,
+                        rec[i].position.fluid};
+    // padding with (i, i) to a multiple of kLanes
+    const std::size_t m_padded = (m + kLanes - 1) / kLanes * kLanes;
+    for (std::size_t k = m; k < m_padded; ++k) {
+      jn[k] = static_cast<std::uint32_t>(i);
       for (int a = 0; a < D; ++a)
-        buf.v[a][k] = v_row[a] - Real(pj.v[a]);
-      buf.m[k] = pj.mass;
-      buf.rho[k] = c.rho0 + Real(pj.rho_dev);
-      buf.press[k] = pj.press;
-      buf.inv_rho[k] = pj.inv_rho;
-      buf.tensile[k] = pj.tensile;
-      buf.fluid[k] = pj.fluid;
+        buf.x[a][k] = 0.0;  // periodic rows (the others get x_i - x_i = 0 from the gather)
     }
-    // 3. pair terms, then the sums: row particle in neighbour order, neighbours scattered
-    const RowParticle s{
-        c.rho0 + Real(pi.rho_dev), pi.press, pi.inv_rho, pi.tensile, pi.mass, pi.fluid};
-    const bool big = pair_once_terms<D, Cubic, Laminar, Diff>(buf, m, c, g, s);
-    Real ai[D] = {};
-    Real di = 0, vi = 0;
-    // The row's viscous maximum as its own reduction: inside the sums loop the select chains
-    // every pair on the previous one (a ~7-cycle dependency per pair).
-    const Real* __restrict t_vr = buf.t_vr.data();
-#pragma omp simd reduction(max : vi)
-    for (std::size_t k = 0; k < m; ++k)
-      vi = std::max(vi, t_vr[k]);
+    if (periodic)
+      gather_row<D, true>(buf, m_padded, list, xi, vi, c.rho0);
+    else
+      gather_row<D, false>(buf, m_padded, list, xi, vi, c.rho0);
+    RowSums<D> row;
+    const bool big = pair_once_terms<D, Cubic, Laminar, Diff>(buf, m_padded, c, g, s, row);
+    // 4. sums: the neighbours' scattered (the row particle's were reduced in the map)
     for (std::size_t k = 0; k < m; ++k) {
-      const std::size_t j = jb[k];
-      const Real mj = buf.m[k];
-      for (int a = 0; a < D; ++a) {
-        const Real fk = buf.t_a[a][k];
-        ai[a] += mj * fk;
-        out.acc(a, j) -= s.mass * fk;
-      }
-      di += buf.t_drho[k];
-      out.drho(j) += buf.t_drho_j[k];
+      const std::size_t j = jn[k];
+      for (int a = 0; a < D; ++a)
+        out.acc(a, j) -= s.mass * buf.t_f[a][k];
+      out.drho(j) += buf.t_dj[k];
     }
     if constexpr (Diff == DensityDiffusion::Fourtakas) {
       if (big)
-        fourtakas_fixup<D, Cubic>(buf, m, c, s, di, out);
+        fourtakas_fixup<D, Cubic>(buf, m, c, s, row.drho, out);
     }
     for (int a = 0; a < D; ++a)
-      out.acc(a, i) += ai[a];
-    out.drho(i) += di;
-    out.visc(i) = vi > out.visc(i) ? vi : out.visc(i);
+      out.acc(a, i) += row.acc[a];
+    out.drho(i) += row.drho;
+    out.visc(i) = row.visc > out.visc(i) ? row.visc : out.visc(i);
   }
   return kept;
 }
@@ -921,6 +1083,56 @@ void build_neighbour_list(const ParticleSet<D>& p, const FluidModel<D>& model, c
   ++list.builds;
 }
 
+// Share of the move towards the speed-balanced split taken per evaluation (damps the
+// response to one evaluation's timing noise).
+constexpr double kSplitRelaxation = 0.5;
+
+// list.row_split for nt threads (thread t: rows row_split[t] .. row_split[t + 1]). After a
+// list build or a change of thread count: equal shares of the listed candidates. Then each
+// evaluation moves the split towards shares proportional to each thread's speed (candidates
+// per second of its rows on the previous evaluation): the cores of a virtual machine run at
+// different and changing speeds (measured: one of the two 25-40 % slower at times, alone or
+// not), which a fixed split turns into waiting at the barrier. The split changes only which
+// thread sums which pairs: results change by round-off (the deterministic pass is bitwise).
+template <int D>
+void split_rows(NeighbourList<D>& list, std::size_t nt) {
+  const std::size_t n = list.start.size() - 1;
+  const auto total = static_cast<double>(list.start[n]);
+  auto row_at = [&](double target) {
+    const auto t = static_cast<std::size_t>(std::max(0.0, target));
+    return static_cast<std::size_t>(std::lower_bound(list.start.begin(), list.start.end() - 1, t) -
+                                    list.start.begin());
+  };
+  const bool fresh = list.split_build != list.builds || list.row_split.size() != nt + 1 ||
+                     list.row_seconds.size() != nt;
+  std::vector<double> share(nt, 1.0 / static_cast<double>(nt));
+  if (!fresh) {
+    double speed_sum = 0.0;
+    std::vector<double> speed(nt, 0.0);
+    for (std::size_t t = 0; t < nt; ++t) {
+      const auto work =
+          static_cast<double>(list.start[list.row_split[t + 1]] - list.start[list.row_split[t]]);
+      speed[t] = list.row_seconds[t] > 0.0 ? work / list.row_seconds[t] : 0.0;
+      speed_sum += speed[t];
+    }
+    for (std::size_t t = 0; t < nt && speed_sum > 0.0; ++t) {
+      const double now =
+          static_cast<double>(list.start[list.row_split[t + 1]] - list.start[list.row_split[t]]) /
+          std::max(total, 1.0);
+      share[t] = now + kSplitRelaxation * (speed[t] / speed_sum - now);
+    }
+  }
+  list.row_split.assign(nt + 1, n);
+  list.row_split[0] = 0;
+  double cumulative = 0.0;
+  for (std::size_t t = 1; t < nt; ++t) {
+    cumulative += share[t - 1];
+    list.row_split[t] = std::max(list.row_split[t - 1], row_at(cumulative * total));
+  }
+  list.row_seconds.assign(nt, 0.0);
+  list.split_build = list.builds;
+}
+
 template <int D>
 void compute_rates_pair_once(const ParticleSet<D>& p, const Domain<D>& dom,
                              const FluidModel<D>& model, Rates<D>& out) {
@@ -936,8 +1148,7 @@ void compute_rates_pair_once(const ParticleSet<D>& p, const Domain<D>& dom,
   if (!neighbour_list_reusable(p, model, out))
     build_neighbour_list(p, model, dom, list);
   // Records and positions in list order (list index k holds particle slot list.slot[k]).
-  list.pos_flat.resize(static_cast<std::size_t>(D) * n);
-  list.compact.resize(n);
+  list.record.resize(n);
   const Real rho0 = model.eos.rho0;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t k = 0; k < ns; ++k) {
@@ -947,17 +1158,18 @@ void compute_rates_pair_once(const ParticleSet<D>& p, const Domain<D>& dom,
     out.press[i] = press;
     out.inv_rho[i] = inv_rho;
     out.tensile[i] = pair::tensile_coefficient(press, inv_rho);
-    CompactRecord<D>& q = list.compact[static_cast<std::size_t>(k)];
-    for (int a = 0; a < D; ++a) {
-      list.pos_flat[static_cast<std::size_t>(D * k + a)] = p.pos[i][a];
-      q.v[a] = static_cast<float>(p.vel[i][a]);
+    CompactRecord<D>& q = list.record[static_cast<std::size_t>(k)].fields;
+    PositionRecord<D>& x = list.record[static_cast<std::size_t>(k)].position;
+    for (int a = 0; a < 3; ++a) {
+      x.x[a] = a < D ? p.pos[i][std::min(a, D - 1)] : 0.0;
+      q.v[a] = a < D ? static_cast<float>(p.vel[i][std::min(a, D - 1)]) : 0.0f;
     }
+    x.fluid = is_fluid(p.kind[i]) ? 1.0 : 0.0;
     q.rho_dev = static_cast<float>(p.rho[i] - rho0);
     q.press = static_cast<float>(press);
     q.inv_rho = static_cast<float>(inv_rho);
     q.tensile = static_cast<float>(out.tensile[i]);
     q.mass = static_cast<float>(p.mass[i]);
-    q.fluid = is_fluid(p.kind[i]) ? 1.0f : 0.0f;
   }
   const auto& opt = model.opt;
   const PassConstants c = pass_constants(model);
@@ -978,15 +1190,12 @@ void compute_rates_pair_once(const ParticleSet<D>& p, const Domain<D>& dom,
       lo.assign(static_cast<std::size_t>(nt) + 1, n);
       reach.assign(static_cast<std::size_t>(nt), 0);
     }
-    // Rows split by pair count (balanced; fixed for a given thread count).
-    const std::size_t total = list.start[n];
-    auto row_at = [&](std::size_t part) {
-      const std::size_t target = total * part / static_cast<std::size_t>(nt);
-      return static_cast<std::size_t>(
-          std::lower_bound(list.start.begin(), list.start.end() - 1, target) - list.start.begin());
-    };
-    const std::size_t r0 = t == 0 ? 0 : row_at(t);
-    const std::size_t r1 = t + 1 == static_cast<std::size_t>(nt) ? n : row_at(t + 1);
+    // Rows split between the threads by listed candidates, equal shares after a list build,
+    // then adapted to the speed each thread showed on the previous evaluation (split_rows).
+#pragma omp single
+    split_rows(list, static_cast<std::size_t>(nt));
+    const std::size_t r0 = list.row_split[t];
+    const std::size_t r1 = list.row_split[t + 1];
     std::size_t r_reach = r1;
     for (std::size_t k = r0; k < r1; ++k) {
       if (list.start[k + 1] > list.start[k])
@@ -1000,9 +1209,11 @@ void compute_rates_pair_once(const ParticleSet<D>& p, const Domain<D>& dom,
     const SumView<D> view{sums.data()};
     std::fill(sums.begin() + static_cast<std::ptrdiff_t>(r0 * SumView<D>::kStride),
               sums.begin() + static_cast<std::ptrdiff_t>(r_reach * SumView<D>::kStride), 0.0);
-    PairBuffer<D> buf;
+    RowBuffer<D> buf;
     buf.reserve(512);
+    const double rows_start = omp_get_wtime();
     interactions += 2 * rows_fn(r0, r1, list, c, g, periodic, buf, view);
+    list.row_seconds[t] = omp_get_wtime() - rows_start;
 #pragma omp barrier
     // Reduction in thread order, then out in slot order (gravity for fluid; the fluid's force
     // per unit mass for moving boundaries; nothing for fixed boundaries).

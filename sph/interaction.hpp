@@ -21,15 +21,30 @@ struct NeighbourRecord {
   Real rho, press, inv_rho, tensile, mass, fluid;  // fluid: 1 or 0
 };
 
-// Per-particle record of the default pass, in single precision (36 bytes in 3D instead of the
-// 96 of NeighbourRecord): gathered for the kept neighbours only, widened to double for the pair
-// terms. rho is stored as rho - rho0, so that density differences (density diffusion) keep
-// double-level absolute accuracy; positions stay in double (NeighbourList::pos_flat), and the
-// sums are accumulated in double. Relative error of each stored field <= 2^-24 (6e-8).
+// Per-particle records of the default pass, in list order, 32 bytes each (aligned), so that
+// one vector load fetches a neighbour's record and four of them are transposed into lanes.
+// PositionRecord: the position in double (2D: x[2] = 0) and the fluid flag.
+// CompactRecord: the other fields in single precision, widened to double for the pair terms;
+// rho is stored as rho - rho0, so that density differences (density diffusion) keep
+// double-level absolute accuracy (2D: v[2] = 0). The sums are accumulated in double. Relative
+// error of each stored float field <= 2^-24 (6e-8).
 template <int D>
-struct CompactRecord {
-  float v[D];
-  float rho_dev, press, inv_rho, tensile, mass, fluid;  // rho_dev: rho - rho0; fluid: 1 or 0
+struct alignas(32) PositionRecord {
+  Real x[3];   // [m]
+  Real fluid;  // 1 or 0
+};
+
+template <int D>
+struct alignas(32) CompactRecord {
+  float v[3];
+  float rho_dev, press, inv_rho, tensile, mass;  // rho_dev: rho - rho0
+};
+
+// Both records of a particle in one cache line.
+template <int D>
+struct alignas(64) PassRecord {
+  PositionRecord<D> position;
+  CompactRecord<D> fields;
 };
 
 // Verlet neighbour list of the default (pair-once) pass: every pair (k, j), j > k, within
@@ -52,8 +67,13 @@ struct NeighbourList {
   std::vector<std::vector<Real>> sums;  // per-thread sums of the pass (n records of D + 2)
   std::vector<std::vector<std::uint32_t>> parts;  // per-thread rows of the build
   std::vector<std::size_t> part_size;
-  std::vector<Real> pos_flat;             // [m] scratch of the pass: x of k at D * k (double)
-  std::vector<CompactRecord<D>> compact;  // scratch of the pass: record of k
+  std::vector<PassRecord<D>> record;  // scratch of the pass: records of k
+  // The rows' split between threads (thread t: rows row_split[t] .. row_split[t + 1]), set
+  // for the build split_build and adapted to the threads' speeds; row_seconds: each thread's
+  // time in its rows on the latest evaluation [s].
+  std::vector<std::size_t> row_split;
+  std::vector<double> row_seconds;
+  long split_build = -1;
 };
 
 template <int D>

@@ -3,6 +3,9 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
+
+#include <omp.h>
 
 namespace kelp::sph {
 
@@ -18,30 +21,85 @@ const char* to_string(DtCriterion c) {
   return "?";
 }
 
-template <int D>
-DtChoice choose_dt(const ParticleSet<D>& p, const Rates<D>& r, const FluidModel<D>& model) {
-  const Real inf = std::numeric_limits<Real>::infinity();
-  const Real h = model.h;
-  Real amax = 0, cmax = model.c0, vmax = 0;
+namespace {
+
+// The maxima of one range of particles, with the first slot that holds each.
+struct Extremes {
+  Real amax = 0, cmax = 0, vmax = 0;
   std::size_t ia = 0, ic = 0, iv = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (r.visc_max[i] > vmax) {  // every particle: see Rates::visc_max
-      vmax = r.visc_max[i];
-      iv = i;
+  bool nan_acc = false;  // a non-finite |a| (then ia is the first such slot)
+};
+
+template <int D>
+Extremes extremes(const ParticleSet<D>& p, const Rates<D>& r, const FluidModel<D>& model,
+                  std::size_t lo, std::size_t hi) {
+  Extremes e;
+  e.cmax = model.c0;
+  for (std::size_t i = lo; i < hi; ++i) {
+    if (r.visc_max[i] > e.vmax) {  // every particle: see Rates::visc_max
+      e.vmax = r.visc_max[i];
+      e.iv = i;
     }
     if (!is_fluid(p.kind[i]))
       continue;
     const Real a = r.acc[i].norm();
-    if (a > amax || std::isnan(a)) {
-      amax = a;
-      ia = i;
+    if (std::isnan(a)) {
+      if (!e.nan_acc)
+        e.ia = i;
+      e.nan_acc = true;
+    } else if (!e.nan_acc && a > e.amax) {
+      e.amax = a;
+      e.ia = i;
     }
     const Real c = model.eos.sound_speed(p.rho[i]);
-    if (c > cmax) {
-      cmax = c;
-      ic = i;
+    if (c > e.cmax) {
+      e.cmax = c;
+      e.ic = i;
     }
   }
+  return e;
+}
+
+}  // namespace
+
+template <int D>
+DtChoice choose_dt(const ParticleSet<D>& p, const Rates<D>& r, const FluidModel<D>& model) {
+  const Real inf = std::numeric_limits<Real>::infinity();
+  const Real h = model.h;
+  // Per-thread maxima over contiguous ranges, combined in range order (first slot on ties):
+  // the same choice as one serial scan, whatever the thread count.
+  std::vector<Extremes> parts;
+#pragma omp parallel
+  {
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+#pragma omp single
+    parts.resize(nt);
+    const std::size_t n = p.size();
+    parts[t] = extremes(p, r, model, n * t / nt, n * (t + 1) / nt);
+  }
+  Extremes e = parts.front();
+  for (std::size_t k = 1; k < parts.size(); ++k) {
+    const Extremes& q = parts[k];
+    if (q.vmax > e.vmax) {
+      e.vmax = q.vmax;
+      e.iv = q.iv;
+    }
+    if (q.nan_acc && !e.nan_acc) {
+      e.nan_acc = true;
+      e.ia = q.ia;
+    } else if (!e.nan_acc && q.amax > e.amax) {
+      e.amax = q.amax;
+      e.ia = q.ia;
+    }
+    if (q.cmax > e.cmax) {
+      e.cmax = q.cmax;
+      e.ic = q.ic;
+    }
+  }
+  const Real amax = e.nan_acc ? std::numeric_limits<Real>::quiet_NaN() : e.amax;
+  const Real cmax = e.cmax, vmax = e.vmax;
+  const std::size_t ia = e.ia, ic = e.ic, iv = e.iv;
   DtChoice d;
   d.dt_force = amax > 0 ? std::sqrt(h / amax) : inf;
   if (std::isnan(amax))

@@ -173,7 +173,9 @@ struct CoupledStem {
   std::shared_ptr<coupling::ArtificialAddedMass> added_mass;
   std::shared_ptr<coupling::StemDriver> driver;
   coupling::StageCoupling stages = coupling::StageCoupling::CorrectorOnly;
-  double filter_time = 0.0;  // [s] of the added mass's acceleration filter
+  double filter_time = 0.0;        // [s] of the added mass's acceleration filter
+  bool hydrostatic_split = false;  // <coupling hydrostatic="exact">
+  std::string where;               // file:line: <coupling> in <stem ...>: (for errors)
   std::size_t fluid_removed = 0;
   std::size_t written_records = 0;  // rows of driver->records() in the coupling CSV
   std::ofstream csv;                // <stem>_coupling.csv
@@ -206,6 +208,8 @@ std::unique_ptr<CoupledStem> make_coupled_stem(const casefile::CaseSpec& spec,
                   ? coupling::StageCoupling::EachStage
                   : coupling::StageCoupling::CorrectorOnly;
   c->filter_time = k.filter_time;
+  c->hydrostatic_split = k.hydrostatic == casefile::StemCouplingSpec::Hydrostatic::Exact;
+  c->where = coupling_where(spec, stem);
   // The particles' geometry from the discretised model; with an added mass also the rotational
   // added inertia of the envelope, added to the segments' inertia (docs/COUPLING.md).
   std::vector<Eigen::Vector3d> rotational;
@@ -304,6 +308,17 @@ void add_coupled_stems(sph::Scene<3>& scene, std::vector<std::unique_ptr<Coupled
     // the segment frames (coupling::StemDriver::enable_mdbc_ghosts).
     if (scene.options.boundary == sph::BoundaryMethod::Mdbc)
       c.driver->enable_mdbc_ghosts(2 * sph::smoothing_length<3>(scene.options.coefh, dp), p);
+    if (c.hydrostatic_split) {
+      const sph::Vec<3> g = scene.options.gravity;
+      if (!(g.z() < 0.0) || g.head<2>().norm() > 1e-12 * std::abs(g.z())) {
+        throw casefile::CaseError(c.where + "hydrostatic=\"exact\" needs gravity along -z; " +
+                                  "the fluid's gravity is (" + std::to_string(g.x()) + ", " +
+                                  std::to_string(g.y()) + ", " + std::to_string(g.z()) + ") m/s^2");
+      }
+      const sph::KernelFunction<3> kernel(scene.options.kernel,
+                                          sph::smoothing_length<3>(scene.options.coefh, dp));
+      c.driver->enable_hydrostatic_split(kernel, scene.domain, {rho0, -g.z(), scene.options.h_swl});
+    }
   }
 }
 

@@ -61,13 +61,16 @@ TEST(CasefileCoupledStem, CouplingMapsOntoTheSpecWithTheLibraryDefaults) {
   EXPECT_EQ(c.filter_time, tank_defaults.added_mass_filter_time);
   EXPECT_EQ(c.stages == kc::StemCouplingSpec::Stages::CorrectorOnly,
             tank_defaults.stages == kelp::coupling::StageCoupling::CorrectorOnly);
+  EXPECT_EQ(c.hydrostatic == kc::StemCouplingSpec::Hydrostatic::Exact,
+            tank_defaults.hydrostatic_split);
 
   // Every word and --set reach the element; absent <coupling>: no envelope (the stem's D).
   const kc::CaseSpec set =
       kc::parse_case_string(kCoupled, "tank.xml",
                             {"stem.coupling.lattice=cylindrical", "stem.coupling.fill=shell",
                              "stem.coupling.shell_rings=2", "stem.coupling.stages=each_stage",
-                             "stem.coupling.added_mass=0", "stem.coupling.filter_time=0.002"});
+                             "stem.coupling.added_mass=0", "stem.coupling.filter_time=0.002",
+                             "stem.coupling.hydrostatic=exact"});
   const kc::StemCouplingSpec& s = set.stems[0].coupling;
   EXPECT_EQ(s.lattice, kc::StemCouplingSpec::Lattice::Cylindrical);
   EXPECT_EQ(s.fill, kc::StemCouplingSpec::Fill::Shell);
@@ -75,6 +78,7 @@ TEST(CasefileCoupledStem, CouplingMapsOntoTheSpecWithTheLibraryDefaults) {
   EXPECT_EQ(s.stages, kc::StemCouplingSpec::Stages::EachStage);
   EXPECT_EQ(s.added_mass, 0.0);
   EXPECT_EQ(s.filter_time, 0.002);
+  EXPECT_EQ(s.hydrostatic, kc::StemCouplingSpec::Hydrostatic::Exact);
   const kc::CaseSpec bare =
       kc::parse_case_string(with("    <coupling envelope=\"0.02\"/>\n", ""), "tank.xml");
   EXPECT_FALSE(bare.stems[0].coupling.envelope.has_value());

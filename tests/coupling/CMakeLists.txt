@@ -5,6 +5,7 @@ add_executable(test_coupling
   test_kinematics.cpp
   test_hydrostatic.cpp
   test_stem_mdbc.cpp
+  test_hydrostatic_split.cpp
 )
 target_link_libraries(test_coupling PRIVATE GTest::gtest_main kelp_coupling kelp_app kelp_warnings)
 target_compile_definitions(test_coupling PRIVATE KELP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
