@@ -5,13 +5,17 @@
 // bent stem's kinks from buckling it), and the SPH reference sum in a resting tank.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include "casefile/parser.hpp"
 #include "coupling/hydrostatic_split.hpp"
 #include "coupling/stem_tank.hpp"
 #include "multibody/rod.hpp"
+#include "tools/sph_driver.hpp"
 
 namespace kelp::coupling {
 namespace {
@@ -236,6 +240,40 @@ TEST(HydrostaticSplit, ResolvedTankGivesTheSealedBaseForceAndStaysUpright) {
   EXPECT_LT(std::abs(mean.z() - sealed), 0.02 * std::abs(sealed));
   EXPECT_LT(mean.head<2>().norm(), 0.01 * std::abs(sealed));
   EXPECT_LT((tank.chain->tip() - Eigen::Vector3d(0, 0, 0.25)).norm(), 0.01 * 0.25);
+}
+
+// The split assumes gravity along -z (the still-water pressure rho0 g (h_swl - z)): a case with
+// a tilted gravity is refused before the run, naming the file, the <coupling> line and the value.
+TEST(HydrostaticSplit, TiltedGravityIsRefusedWithTheCouplingLine) {
+  const std::string xml = R"(<kelp name="tank">
+  <gravity acceleration="0.5 0 -9.81"/>
+  <run mode="dynamic" end_time="0.01" output_interval="0.01"/>
+  <stem name="s1" length="0.25" diameter="0.01" youngs_modulus="0.82e6" poisson_ratio="0.5"
+        density="290" segments="10" base="0 0 0" direction="0 0 1">
+    <coupling envelope="0.02" hydrostatic="exact"/>
+  </stem>
+  <fluid dimension="3" dp="0.01">
+    <domain lo="-0.08 -0.08 -0.04" hi="0.08 0.08 0.56"/>
+    <fluid_box name="water" lo="-0.04 -0.04 0" hi="0.04 0.04 0.35" hydrostatic="true"/>
+    <tank lo="-0.04 -0.04 0" hi="0.04 0.04 0.39"/>
+  </fluid>
+</kelp>
+)";
+  const casefile::CaseSpec spec = casefile::parse_case_string(xml, "tilted.xml");
+  app::RunOptions options;
+  options.output_dir =
+      (std::filesystem::temp_directory_path() / "kelp_test_tilted_gravity").string();
+  std::string message;
+  try {
+    app::run_fluid_case(spec, options);
+  } catch (const casefile::CaseError& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("tilted.xml:6:"), std::string::npos) << message;
+  EXPECT_NE(message.find("<coupling>"), std::string::npos) << message;
+  EXPECT_NE(message.find("hydrostatic=\"exact\" needs gravity along -z"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("(0.500000, 0.000000, -9.810000)"), std::string::npos) << message;
 }
 
 }  // namespace
