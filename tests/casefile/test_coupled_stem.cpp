@@ -9,6 +9,7 @@
 
 #include "case_text.hpp"
 #include "casefile/parser.hpp"
+#include "coupled_tank_case.hpp"
 #include "coupling/stem_particles.hpp"
 #include "coupling/stem_tank.hpp"
 
@@ -16,21 +17,8 @@ namespace kc = kelp::casefile;
 
 namespace {
 
-// Line numbers below refer to this text (line 1 is "<kelp ...>").
-const char* kCoupled = R"(<kelp name="tank">
-  <gravity acceleration="0 0 -9.81"/>
-  <run mode="dynamic" end_time="0.1" output_interval="0.01"/>
-  <stem name="s1" length="0.25" diameter="0.01" youngs_modulus="0.82e6" poisson_ratio="0.5"
-        density="290" segments="10" base="0 0 0" direction="0 0 1">
-    <coupling envelope="0.02"/>
-  </stem>
-  <fluid dimension="3" dp="0.01">
-    <domain lo="-0.08 -0.08 -0.04" hi="0.08 0.08 0.56"/>
-    <fluid_box name="water" lo="-0.04 -0.04 0" hi="0.04 0.04 0.35" hydrostatic="true"/>
-    <tank lo="-0.04 -0.04 0" hi="0.04 0.04 0.39"/>
-  </fluid>
-</kelp>
-)";
+// Line numbers below refer to this text (tests/casefile/coupled_tank_case.hpp).
+const char* const kCoupled = kelp::test::kCoupledTankCase;
 
 using kc::test::expect_has;
 

@@ -15,6 +15,8 @@
 #include "coupling/hydrostatic_split.hpp"
 #include "coupling/stem_tank.hpp"
 #include "multibody/rod.hpp"
+#include "tests/casefile/case_text.hpp"
+#include "tests/casefile/coupled_tank_case.hpp"
 #include "tools/sph_driver.hpp"
 
 namespace kelp::coupling {
@@ -245,20 +247,10 @@ TEST(HydrostaticSplit, ResolvedTankGivesTheSealedBaseForceAndStaysUpright) {
 // The split assumes gravity along -z (the still-water pressure rho0 g (h_swl - z)): a case with
 // a tilted gravity is refused before the run, naming the file, the <coupling> line and the value.
 TEST(HydrostaticSplit, TiltedGravityIsRefusedWithTheCouplingLine) {
-  const std::string xml = R"(<kelp name="tank">
-  <gravity acceleration="0.5 0 -9.81"/>
-  <run mode="dynamic" end_time="0.01" output_interval="0.01"/>
-  <stem name="s1" length="0.25" diameter="0.01" youngs_modulus="0.82e6" poisson_ratio="0.5"
-        density="290" segments="10" base="0 0 0" direction="0 0 1">
-    <coupling envelope="0.02" hydrostatic="exact"/>
-  </stem>
-  <fluid dimension="3" dp="0.01">
-    <domain lo="-0.08 -0.08 -0.04" hi="0.08 0.08 0.56"/>
-    <fluid_box name="water" lo="-0.04 -0.04 0" hi="0.04 0.04 0.35" hydrostatic="true"/>
-    <tank lo="-0.04 -0.04 0" hi="0.04 0.04 0.39"/>
-  </fluid>
-</kelp>
-)";
+  std::string xml = casefile::test::replaced(
+      kelp::test::kCoupledTankCase, "acceleration=\"0 0 -9.81\"", "acceleration=\"0.5 0 -9.81\"");
+  xml = casefile::test::replaced(xml, "<coupling envelope=\"0.02\"/>",
+                                 "<coupling envelope=\"0.02\" hydrostatic=\"exact\"/>");
   const casefile::CaseSpec spec = casefile::parse_case_string(xml, "tilted.xml");
   app::RunOptions options;
   options.output_dir =
