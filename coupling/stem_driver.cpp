@@ -173,10 +173,14 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
   const auto t_start = Clock::now();
   ++calls_;
   const bool predictor = scheme_ == sph::TimeScheme::Symplectic && (calls_ % 2 == 1);
-  sum_wrenches(latest, p);
+  const bool extrapolate = predictor && stages_ == StageCoupling::CorrectorOnly;
+  // The wrenches are summed only for an advance: a corrector-only predictor moves the
+  // particles by extrapolation and never uses them.
+  if (!extrapolate)
+    sum_wrenches(latest, p);
 
   double chain_time = 0.0;
-  if (predictor && stages_ == StageCoupling::CorrectorOnly) {
+  if (extrapolate) {
     // Rigid extrapolation of every segment over t - t^n with its velocities at t^n.
     const mb::ChainState now = chain_->state();
     const double tau = t - chain_->time();

@@ -94,7 +94,7 @@ class StemDriver : public sph::BoundaryDriver<3> {
   const mb::ChainSystem& chain() const { return *chain_; }
   const StemGeometry& geometry() const { return geometry_; }
   const std::vector<CouplingRecord>& records() const { return records_; }
-  // Wrenches (about each segment's centre of mass) of the last evaluation summed.
+  // Wrenches (about each segment's centre of mass) summed for the latest chain advance.
   const std::vector<mb::Wrench>& last_wrenches() const { return wrenches_; }
   Eigen::Vector3d last_force() const;
   Eigen::Vector3d impulse() const { return impulse_; }  // [N s] given to the stem so far
