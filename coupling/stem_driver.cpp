@@ -55,6 +55,7 @@ StemDriver::StemDriver(std::shared_ptr<mb::ChainSystem> chain, StemGeometry geom
   if (!chain_)
     throw std::invalid_argument("StemDriver: null chain");
   placed_ = chain_->state();
+  held_time_ = chain_->time();
   wrenches_.assign(chain_->model().size(), mb::Wrench{});
 }
 
@@ -174,6 +175,9 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
   ++calls_;
   const bool predictor = scheme_ == sph::TimeScheme::Symplectic && (calls_ % 2 == 1);
   const bool extrapolate = predictor && stages_ == StageCoupling::CorrectorOnly;
+  // A held stem stays where it is: nothing to extrapolate or place.
+  if (held && extrapolate)
+    return;
   // The wrenches are summed only for an advance: a corrector-only predictor moves the
   // particles by extrapolation and never uses them.
   if (!extrapolate)
@@ -197,13 +201,16 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
     placed_ = ext;
   } else {
     const mb::ChainState before = chain_->state();
-    const double t0 = chain_->time();
-    const auto t_chain = Clock::now();
-    chain_->set_segment_wrenches(wrenches_);
-    chain_->advance_to(t);
+    const double t0 = held ? held_time_ : chain_->time();
+    if (!held) {
+      const auto t_chain = Clock::now();
+      chain_->set_segment_wrenches(wrenches_);
+      chain_->advance_to(t);
+      chain_time = seconds_since(t_chain);
+      chain_seconds_ += chain_time;
+    }
+    held_time_ = t;
     const mb::ChainState after = chain_->state();
-    chain_time = seconds_since(t_chain);
-    chain_seconds_ += chain_time;
     const double dt = t - t0;
     // Work of the held wrenches: F . (r_new - r_old) exactly for a constant force; the torque
     // by the trapezoidal rule on omega.
@@ -213,7 +220,7 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
       work += wrenches_[j].torque.dot(0.5 * dt *
                                       (before.angular_velocity[j] + after.angular_velocity[j]));
     }
-    if (added_mass_ && dt > 0.0) {
+    if (added_mass_ && dt > 0.0 && !held) {
       std::vector<Eigen::Vector3d> a(after.velocity.size());
       for (std::size_t j = 0; j < a.size(); ++j)
         a[j] = (after.velocity[j] - before.velocity[j]) / dt;
@@ -242,9 +249,11 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
       records_.push_back(rec);
     }
     placed_ = after;
-    place(placed_, p);
+    if (!held)
+      place(placed_, p);
     exchange_seconds_ += seconds_since(t_start) - chain_time;
-    check_growth(t);
+    if (!held)
+      check_growth(t);
     return;
   }
   place(placed_, p);

@@ -104,6 +104,12 @@ class StemDriver : public sph::BoundaryDriver<3> {
   double chain_seconds() const { return chain_seconds_; }
   double exchange_seconds() const { return exchange_seconds_; }
   bool keep_records = true;
+  // true: the stem is a fixed boundary of its particles. The chain is never advanced and the
+  // particles never moved (they stay where they were added, at rest); the fluid force is
+  // summed and logged at every call that would advance the chain, as for the coupled stem
+  // (records(), impulse(); work 0), so that the coupled stem can be compared with a fixed
+  // cylinder of the same particles (tests/coupling/test_stem_drag.cpp). Set before the run.
+  bool held = false;
   // The chain's artificial added mass (added to the chain before start()); the driver folds
   // each advance's mean segment accelerations into its a*, filtered over filter_time [s].
   void set_added_mass(std::shared_ptr<ArtificialAddedMass> load, double filter_time) {
@@ -146,6 +152,7 @@ class StemDriver : public sph::BoundaryDriver<3> {
   sph::TimeScheme scheme_;
   StageCoupling stages_;
   long calls_ = 0;
+  double held_time_ = 0.0;            // [s] held: the time of the latest would-be advance
   mb::ChainState placed_;             // the state the particles were last placed in
   std::vector<mb::Wrench> wrenches_;  // about the centres in placed_
   Eigen::Vector3d force_sum_ = Eigen::Vector3d::Zero();

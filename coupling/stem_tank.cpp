@@ -58,8 +58,13 @@ StemTank make_stem_tank(StemTankSpec spec) {
   sph::ParticleSet<3> p;
   sph::add_box<3>(p, sph::ParticleKind::Fluid, {Vec<3>(-w, -w, 0.0), Vec<3>(w, w, spec.depth)}, dp,
                   spec.fluid.rho0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] == sph::ParticleKind::Fluid)
+      p.vel[i] = spec.fluid_velocity;
+  }
+  const bool periodic[3] = {spec.periodic, spec.periodic, false};
   sph::add_tank<3>(p, {Vec<3>(-w, -w, 0.0), Vec<3>(w, w, spec.depth + 4 * dp)}, dp, spec.fluid.rho0,
-                   spec.wall_layers);
+                   spec.wall_layers, periodic);
   if (spec.moving_walls) {
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.kind[i] == sph::ParticleKind::FixedBoundary) {
@@ -82,6 +87,14 @@ StemTank make_stem_tank(StemTankSpec spec) {
   const double pad = (spec.wall_layers + 1) * dp;
   dom.lo = Vec<3>(-w - pad, -w - pad, -pad);
   dom.hi = Vec<3>(w + pad, w + pad, 1.5 * spec.depth + pad);
+  if (spec.periodic) {
+    // The periodic length is the width: the fluid lattice closes across the seam.
+    for (int k = 0; k < 2; ++k) {
+      dom.lo[k] = -w;
+      dom.hi[k] = w;
+      dom.periodic[static_cast<std::size_t>(k)] = true;
+    }
+  }
 
   std::vector<Eigen::Vector3d> rotational;
   if (spec.added_mass_coefficient > 0.0 && spec.rotational_added_inertia) {
@@ -106,6 +119,7 @@ StemTank make_stem_tank(StemTankSpec spec) {
   tank.driver = std::make_shared<StemDriver>(tank.chain, geometry, first, spec.stem_group,
                                              spec.fluid.scheme, spec.stages);
   tank.driver->set_added_mass(added, spec.added_mass_filter_time);
+  tank.driver->held = spec.held_stem;
   tank.sim = std::make_unique<sph::Simulation<3>>(std::move(p), spec.fluid, dom);
   if (spec.moving_walls) {
     sph::ImposedMotion<3> still;

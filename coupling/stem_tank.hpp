@@ -16,6 +16,15 @@ struct StemTankSpec {
   double width = 0.1;   // [m] inner width of the square tank (a multiple of 2 dp)
   double depth = 0.35;  // [m] still-water depth
   int wall_layers = 3;
+  // A channel periodic in x and y instead of the walled tank: the same square of `width`
+  // (then also the periodic length, >= 6h) over a bed of wall_layers layers, no side walls.
+  bool periodic = false;
+  // [m/s] initial velocity of every fluid particle (e.g. a uniform current in the periodic
+  // channel); the stem and the boundaries start at rest.
+  Eigen::Vector3d fluid_velocity = Eigen::Vector3d::Zero();
+  // The stem held fixed (StemDriver::held): a fixed boundary cylinder of the same particles,
+  // whose fluid force is logged as the coupled stem's (for comparisons with it).
+  bool held_stem = false;
   mb::RodSpec rod;                // base and direction are set to the bed centre, +z
   StemParticleOptions particles;  // particles.dp is the fluid's dp
   sph::FluidOptions<3> fluid;     // dp and h_swl are set from particles.dp and depth

@@ -1,11 +1,13 @@
 # tests/coupling: fluid-stem two-way coupling (particle kinematics, wrench sums, momentum
-# exchange, hydrostatic tank). CI-sized (label coupling); the finer and extreme-stem runs carry
-# only the label validation (a two-item LABELS list is split apart by gtest_discover_tests).
+# exchange, hydrostatic tank, drag of a stiff stem against a fixed cylinder). CI-sized (label
+# coupling); the finer and extreme-stem runs carry only the label validation (a two-item LABELS
+# list is split apart by gtest_discover_tests).
 add_executable(test_coupling
   test_kinematics.cpp
   test_hydrostatic.cpp
   test_stem_mdbc.cpp
   test_hydrostatic_split.cpp
+  test_stem_drag.cpp
 )
 target_link_libraries(test_coupling PRIVATE GTest::gtest_main kelp_coupling kelp_app kelp_warnings)
 target_compile_definitions(test_coupling PRIVATE KELP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
