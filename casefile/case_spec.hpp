@@ -49,6 +49,10 @@ struct StemCouplingSpec {
   // hydrostatic split of coupling/hydrostatic_split.hpp).
   enum class Hydrostatic { Particles, Exact };
   Hydrostatic hydrostatic = Hydrostatic::Particles;
+  // The stem particles' density: the DBC continuity update, or averaged from the fluid around
+  // them at every placement (coupling/boundary_pressure.hpp, Adami et al. 2012).
+  enum class Density { Continuity, FluidAverage };
+  Density density = Density::Continuity;
   int line = 0;  // line of <coupling>; 0 when absent (all defaults)
 };
 

@@ -769,6 +769,8 @@ StemCaseSpec build_stem(const Node& n) {
       k.hydrostatic = str_at(*c, "hydrostatic") == "exact"
                           ? StemCouplingSpec::Hydrostatic::Exact
                           : StemCouplingSpec::Hydrostatic::Particles;
+      k.density = str_at(*c, "density") == "fluid_average" ? StemCouplingSpec::Density::FluidAverage
+                                                           : StemCouplingSpec::Density::Continuity;
       k.line = c->line;
     }
   }

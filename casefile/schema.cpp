@@ -706,6 +706,15 @@ std::vector<ElementDef> build_schema() {
                         "each segment's wetted faces (the buoyancy a bent stem's kinks lose at "
                         "a coarse dp; docs/COUPLING.md, \"Hydrostatic split\")."),
                    "particles"),
+      with_default(word("density", {"continuity", "fluid_average"},
+                        "The stem particles' density (hence pressure). continuity: DBC, the "
+                        "continuity equation over their fluid neighbours, kept >= rho0; "
+                        "fluid_average: set before every evaluation from the fluid around each "
+                        "particle, the Shepard average of the fluid's pressure plus the "
+                        "hydrostatic and inertial difference (Adami et al. 2012; a swaying "
+                        "stem's DBC densities drift, docs/COUPLING.md). Not with "
+                        "boundary=\"mdbc\"."),
+                   "continuity"),
   };
   coupling.rules = {RuleDef{K::OnlyWhenWord, "shell_rings", "fill", "shell", ""}};
   s.push_back(coupling);

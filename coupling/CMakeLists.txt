@@ -5,6 +5,8 @@ add_library(kelp_coupling
   stem_tank.cpp
   added_mass.cpp
   hydrostatic_split.cpp
+  local_fluid_grid.cpp
+  boundary_pressure.cpp
 )
 target_include_directories(kelp_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(kelp_coupling PUBLIC kelp_sph kelp_multibody PRIVATE kelp_warnings)

@@ -2,6 +2,8 @@
 // the SPH sum of the same reference pressure on the stem's particles (docs/COUPLING.md).
 #include "coupling/hydrostatic_split.hpp"
 
+#include "coupling/local_fluid_grid.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -127,96 +129,17 @@ std::vector<Eigen::Vector3d> reference_particle_forces(
   std::vector<Eigen::Vector3d> out(slots.size(), Eigen::Vector3d::Zero());
   if (slots.empty())
     return out;
-  const double support = kernel.support();
-  Eigen::Vector3d lo = positions.front(), hi = positions.front();
-  for (const Eigen::Vector3d& x : positions) {
-    lo = lo.cwiseMin(x);
-    hi = hi.cwiseMax(x);
-  }
-  lo.array() -= support;
-  hi.array() += support;
-  const Eigen::Vector3d centre = 0.5 * (lo + hi);
-  Eigen::Vector3d period = Eigen::Vector3d::Zero();
-  for (int a = 0; a < 3; ++a) {
-    if (!domain.periodic[static_cast<std::size_t>(a)])
-      continue;
-    period[a] = domain.hi[a] - domain.lo[a];
-    // Each fluid particle has one image in a box shorter than the period (the one within 2h of
-    // a stem particle, when there is one), so the nearest image to the centre is that one.
-    if (hi[a] - lo[a] >= period[a]) {
-      throw std::runtime_error("hydrostatic split: the stem's particles plus 2h span " +
-                               std::to_string(hi[a] - lo[a]) + " m along periodic axis " +
-                               std::to_string(a) + " of length " + std::to_string(period[a]) +
-                               " m; allowed: less than the period (one image in the box)");
-    }
-  }
-  // The fluid within the box, at its image nearest the box centre, binned into cells of 2h.
-  struct Near {
-    Eigen::Vector3d x;
-    double volume;    // m_b / rho_b [m^3]
-    double pressure;  // p_ref(z_b) [Pa]
-  };
-  std::vector<Near> near;
-  for (std::size_t b = 0; b < p.size(); ++b) {
-    if (!sph::is_fluid(p.kind[b]))
-      continue;
-    Eigen::Vector3d d = p.pos[b] - centre;
-    for (int a = 0; a < 3; ++a) {
-      if (period[a] > 0.0)
-        d[a] -= period[a] * std::round(d[a] / period[a]);
-    }
-    const Eigen::Vector3d x = centre + d;
-    if ((x.array() < lo.array()).any() || (x.array() > hi.array()).any())
-      continue;
-    near.push_back({x, p.mass[b] / p.rho[b], reference.pressure(x.z())});
-  }
-  std::array<int, 3> cells{};
-  for (int a = 0; a < 3; ++a)
-    cells[static_cast<std::size_t>(a)] =
-        std::max(1, static_cast<int>(std::ceil((hi[a] - lo[a]) / support)));
-  auto cell_of = [&](const Eigen::Vector3d& x, int a) {
-    return std::clamp(static_cast<int>((x[a] - lo[a]) / support), 0,
-                      cells[static_cast<std::size_t>(a)] - 1);
-  };
-  auto linear = [&](int i, int j, int k) {
-    return static_cast<std::size_t>(i + cells[0] * (j + cells[1] * k));
-  };
-  const std::size_t ncell = linear(0, 0, cells[2]);
-  std::vector<std::size_t> start(ncell + 1, 0), member(near.size());
-  std::vector<std::size_t> cell(near.size());
-  for (std::size_t b = 0; b < near.size(); ++b) {
-    cell[b] = linear(cell_of(near[b].x, 0), cell_of(near[b].x, 1), cell_of(near[b].x, 2));
-    ++start[cell[b] + 1];
-  }
-  for (std::size_t c = 0; c < ncell; ++c)
-    start[c + 1] += start[c];
-  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-  for (std::size_t b = 0; b < near.size(); ++b)
-    member[fill[cell[b]]++] = b;
-
-  const double support2 = support * support;
+  const LocalFluidGrid grid(p, positions, kernel.support(), domain, "hydrostatic split");
   for (std::size_t s = 0; s < slots.size(); ++s) {
     const std::size_t a_slot = slots[s];
     const Eigen::Vector3d& xa = positions[s];
     const double pa = reference.pressure(xa.z());
     const double inv_rho_a = 1.0 / p.rho[a_slot];
-    const int ci = cell_of(xa, 0), cj = cell_of(xa, 1), ck = cell_of(xa, 2);
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (int k = std::max(0, ck - 1); k <= std::min(cells[2] - 1, ck + 1); ++k) {
-      for (int j = std::max(0, cj - 1); j <= std::min(cells[1] - 1, cj + 1); ++j) {
-        for (int i = std::max(0, ci - 1); i <= std::min(cells[0] - 1, ci + 1); ++i) {
-          const std::size_t c = linear(i, j, k);
-          for (std::size_t e = start[c]; e < start[c + 1]; ++e) {
-            const Near& b = near[member[e]];
-            const Eigen::Vector3d x_ab = xa - b.x;
-            const double r2 = x_ab.squaredNorm();
-            if (!(r2 < support2))
-              continue;
-            sum += (pa + b.pressure) * b.volume * kernel.grad_factor(std::sqrt(r2)) * x_ab;
-          }
-        }
-      }
-    }
+    grid.for_each_near(xa, [&](std::size_t b, const Eigen::Vector3d& x_ab, double r) {
+      const double volume = p.mass[b] / p.rho[b];
+      sum += (pa + reference.pressure(xa.z() - x_ab.z())) * volume * kernel.grad_factor(r) * x_ab;
+    });
     // m_b (p_a + p_b) / (rho_a rho_b) = (m_b / rho_b) (p_a + p_b) / rho_a
     out[s] = -p.mass[a_slot] * inv_rho_a * sum;
   }

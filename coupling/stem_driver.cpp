@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include "coupling/boundary_pressure.hpp"
 #include "sph/mdbc.hpp"
 
 #include "multibody/rotation.hpp"
@@ -68,18 +69,9 @@ void StemDriver::sum_wrenches(const sph::Rates<3>& latest, const sph::ParticleSe
     w = mb::Wrench{};
   force_sum_.setZero();
   power_ = 0.0;
-  const auto count = static_cast<std::int64_t>(geometry_.particles.size());
   std::vector<std::size_t> slots;
   std::vector<const StemParticle*> owners;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.kind[i] != sph::ParticleKind::MovingBoundary || p.group[i] != group_)
-      continue;
-    const std::int64_t local = p.id[i] - first_id_;
-    if (local < 0 || local >= count)
-      continue;
-    slots.push_back(i);
-    owners.push_back(&geometry_.particles[static_cast<std::size_t>(local)]);
-  }
+  collect(p, slots, owners);
   std::vector<Eigen::Vector3d> reference;
   if (split_) {
     std::vector<Eigen::Vector3d> unwrapped(slots.size());
@@ -115,6 +107,70 @@ void StemDriver::sum_wrenches(const sph::Rates<3>& latest, const sph::ParticleSe
   }
 }
 
+void StemDriver::collect(const sph::ParticleSet<3>& p, std::vector<std::size_t>& slots,
+                         std::vector<const StemParticle*>& owners) const {
+  const std::size_t count = geometry_.particles.size();
+  auto is_mine = [&](std::size_t i, std::size_t local) {
+    return i < p.size() && p.kind[i] == sph::ParticleKind::MovingBoundary && p.group[i] == group_ &&
+           p.id[i] == first_id_ + static_cast<std::int64_t>(local);
+  };
+  bool valid = slots_.size() == count;
+  for (std::size_t k = 0; valid && k < count; ++k)
+    valid = is_mine(slots_[k], k);
+  if (!valid) {
+    constexpr std::size_t kMissing = static_cast<std::size_t>(-1);
+    slots_.assign(count, kMissing);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] != sph::ParticleKind::MovingBoundary || p.group[i] != group_)
+        continue;
+      const std::int64_t local = p.id[i] - first_id_;
+      if (local >= 0 && local < static_cast<std::int64_t>(count))
+        slots_[static_cast<std::size_t>(local)] = i;
+    }
+  }
+  slots.clear();
+  owners.clear();
+  for (std::size_t k = 0; k < count; ++k) {
+    if (slots_[k] >= p.size())
+      continue;  // not in this particle set
+    slots.push_back(slots_[k]);
+    owners.push_back(&geometry_.particles[k]);
+  }
+}
+
+void StemDriver::enable_fluid_averaged_density(const sph::KernelFunction<3>& kernel,
+                                               const sph::Domain<3>& domain,
+                                               const sph::TaitEos& eos,
+                                               const Eigen::Vector3d& gravity) {
+  if (!ghost_body_.empty()) {
+    throw std::invalid_argument(
+        "StemDriver: the fluid-averaged boundary density and mDBC ghosts both set the stem "
+        "particles' density; allowed: one of them");
+  }
+  averaged_ = Averaged{kernel, domain, eos, gravity};
+}
+
+void StemDriver::set_fluid_averaged_density(sph::ParticleSet<3>& p) const {
+  std::vector<std::size_t> slots;
+  std::vector<const StemParticle*> owners;
+  collect(p, slots, owners);
+  std::vector<Eigen::Vector3d> unwrapped(slots.size()), acceleration(slots.size());
+  const std::vector<Eigen::Vector3d>* segment_a = &segment_acceleration_;
+  if (added_mass_ && !added_mass_->predicted_accelerations().empty())
+    segment_a = &added_mass_->predicted_accelerations();
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    unwrapped[k] = world_position(placed_, *owners[k]);
+    const std::size_t j = owners[k]->segment;
+    acceleration[k] = j < segment_a->size() ? (*segment_a)[j] : Eigen::Vector3d::Zero();
+  }
+  const std::vector<double> pressure =
+      fluid_averaged_pressures(p, slots, unwrapped, acceleration, averaged_->kernel,
+                               averaged_->domain, averaged_->eos, averaged_->gravity);
+  // DBC's floor: a boundary particle never pulls the fluid (p >= 0, rho >= rho0).
+  for (std::size_t k = 0; k < slots.size(); ++k)
+    p.rho[slots[k]] = averaged_->eos.density(std::max(0.0, pressure[k]));
+}
+
 void StemDriver::enable_hydrostatic_split(const sph::KernelFunction<3>& kernel,
                                           const sph::Domain<3>& domain,
                                           const HydrostaticReference& reference) {
@@ -122,23 +178,27 @@ void StemDriver::enable_hydrostatic_split(const sph::KernelFunction<3>& kernel,
 }
 
 void StemDriver::place(const mb::ChainState& state, sph::ParticleSet<3>& p) const {
-  const auto count = static_cast<std::int64_t>(geometry_.particles.size());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.kind[i] != sph::ParticleKind::MovingBoundary || p.group[i] != group_)
-      continue;
-    const std::int64_t local = p.id[i] - first_id_;
-    if (local < 0 || local >= count)
-      continue;
-    const StemParticle& q = geometry_.particles[static_cast<std::size_t>(local)];
+  std::vector<std::size_t> slots;
+  std::vector<const StemParticle*> owners;
+  collect(p, slots, owners);
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    const std::size_t i = slots[k];
+    const StemParticle& q = *owners[k];
     p.pos[i] = world_position(state, q);
     p.vel[i] = world_velocity(state, q);
-    if (!ghost_body_.empty())
-      p.ghost[i] =
-          state.orientation[q.segment].normalized() * ghost_body_[static_cast<std::size_t>(local)];
+    if (!ghost_body_.empty()) {
+      const auto local = static_cast<std::size_t>(&q - geometry_.particles.data());
+      p.ghost[i] = state.orientation[q.segment].normalized() * ghost_body_[local];
+    }
   }
 }
 
 std::size_t StemDriver::enable_mdbc_ghosts(double max_depth, sph::ParticleSet<3>& p) {
+  if (averaged_) {
+    throw std::invalid_argument(
+        "StemDriver: mDBC ghosts and the fluid-averaged boundary density both set the stem "
+        "particles' density; allowed: one of them");
+  }
   if (!(max_depth > 0.0)) {
     throw std::invalid_argument("StemDriver::enable_mdbc_ghosts: max_depth = " +
                                 std::to_string(max_depth) + " m; allowed: > 0 (e.g. 2h)");
@@ -220,10 +280,13 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
       work += wrenches_[j].torque.dot(0.5 * dt *
                                       (before.angular_velocity[j] + after.angular_velocity[j]));
     }
+    if (dt > 0.0 && !held) {
+      segment_acceleration_.resize(after.velocity.size());
+      for (std::size_t j = 0; j < segment_acceleration_.size(); ++j)
+        segment_acceleration_[j] = (after.velocity[j] - before.velocity[j]) / dt;
+    }
     if (added_mass_ && dt > 0.0 && !held) {
-      std::vector<Eigen::Vector3d> a(after.velocity.size());
-      for (std::size_t j = 0; j < a.size(); ++j)
-        a[j] = (after.velocity[j] - before.velocity[j]) / dt;
+      std::vector<Eigen::Vector3d> a = segment_acceleration_;
       added_mass_->filter_accelerations(a, dt, added_mass_filter_time_);
       if (!added_mass_->rotational_inertia().empty()) {
         for (std::size_t j = 0; j < a.size(); ++j)
@@ -251,12 +314,16 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
     placed_ = after;
     if (!held)
       place(placed_, p);
+    if (averaged_)
+      set_fluid_averaged_density(p);
     exchange_seconds_ += seconds_since(t_start) - chain_time;
     if (!held)
       check_growth(t);
     return;
   }
   place(placed_, p);
+  if (averaged_)
+    set_fluid_averaged_density(p);
   exchange_seconds_ += seconds_since(t_start) - chain_time;
 }
 

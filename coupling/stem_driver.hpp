@@ -136,12 +136,29 @@ class StemDriver : public sph::BoundaryDriver<3> {
   void enable_hydrostatic_split(const sph::KernelFunction<3>& kernel, const sph::Domain<3>& domain,
                                 const HydrostaticReference& reference);
   bool hydrostatic_split() const { return split_.has_value(); }
+  // Fluid-averaged boundary pressure (coupling/boundary_pressure.hpp, Adami et al. 2012):
+  // from now on, wherever the driver places the stem's particles (before every evaluation),
+  // it sets their density to eos.density(max(p_w, 0)) with p_w averaged from the fluid around
+  // them (the body force `gravity` less the particle's acceleration, taken as its segment's:
+  // the filtered a* with an added mass, else the last advance's mean), instead of letting the
+  // continuity equation carry it. Not with mDBC ghosts (which set it from the ghost nodes).
+  void enable_fluid_averaged_density(const sph::KernelFunction<3>& kernel,
+                                     const sph::Domain<3>& domain, const sph::TaitEos& eos,
+                                     const Eigen::Vector3d& gravity);
+  bool fluid_averaged_density() const { return averaged_.has_value(); }
   // The stability guard (StemGuardOptions); set before the run.
   StemGuardOptions guard;
 
  private:
   void sum_wrenches(const sph::Rates<3>& latest, const sph::ParticleSet<3>& p);
   void place(const mb::ChainState& state, sph::ParticleSet<3>& p) const;
+  // The slots in p of this stem's particles and their geometry particles, in geometry order.
+  // The slots are cached and checked by id (O(stem particles)); only after the particle set
+  // was reordered (at a neighbour-list rebuild) are they found again by a scan of p.
+  void collect(const sph::ParticleSet<3>& p, std::vector<std::size_t>& slots,
+               std::vector<const StemParticle*>& owners) const;
+  // Sets the stem particles' densities from the fluid (enable_fluid_averaged_density).
+  void set_fluid_averaged_density(sph::ParticleSet<3>& p) const;
   // Feeds the guard the energy after an advance to t; throws CouplingInstabilityError.
   void check_growth(double t);
 
@@ -152,9 +169,10 @@ class StemDriver : public sph::BoundaryDriver<3> {
   sph::TimeScheme scheme_;
   StageCoupling stages_;
   long calls_ = 0;
-  double held_time_ = 0.0;            // [s] held: the time of the latest would-be advance
-  mb::ChainState placed_;             // the state the particles were last placed in
-  std::vector<mb::Wrench> wrenches_;  // about the centres in placed_
+  double held_time_ = 0.0;                  // [s] held: the time of the latest would-be advance
+  mutable std::vector<std::size_t> slots_;  // cache of collect(), by geometry particle
+  mb::ChainState placed_;                   // the state the particles were last placed in
+  std::vector<mb::Wrench> wrenches_;        // about the centres in placed_
   Eigen::Vector3d force_sum_ = Eigen::Vector3d::Zero();
   double power_ = 0.0;
   Eigen::Vector3d impulse_ = Eigen::Vector3d::Zero();
@@ -170,6 +188,14 @@ class StemDriver : public sph::BoundaryDriver<3> {
     HydrostaticReference reference;
   };
   std::optional<Split> split_;
+  struct Averaged {
+    sph::KernelFunction<3> kernel;
+    sph::Domain<3> domain;
+    sph::TaitEos eos;
+    Eigen::Vector3d gravity;
+  };
+  std::optional<Averaged> averaged_;
+  std::vector<Eigen::Vector3d> segment_acceleration_;  // last advance's mean [m/s^2], world
   std::vector<Eigen::Vector3d> ghost_body_;  // per geometry particle, body frame (mDBC), or empty
   // Guard state: energy and time at the start of the current window, and the energies at the
   // starts of the consecutive growing windows so far (the oldest first).

@@ -129,6 +129,9 @@ StemTank make_stem_tank(StemTankSpec spec) {
   }
   if (spec.hydrostatic_split)
     tank.driver->enable_hydrostatic_split(fm.kernel, dom, {spec.fluid.rho0, g, spec.depth});
+  if (spec.fluid_averaged_density) {
+    tank.driver->enable_fluid_averaged_density(fm.kernel, dom, fm.eos, spec.fluid.gravity);
+  }
   tank.sim->add_driver(tank.driver);
   return tank;
 }

@@ -48,6 +48,9 @@ struct StemTankSpec {
   // The hydrostatic split (StemDriver::enable_hydrostatic_split) with the still-water
   // reference of the tank (surface at z = depth).
   bool hydrostatic_split = false;
+  // The stem particles' density averaged from the fluid (StemDriver::
+  // enable_fluid_averaged_density) instead of the DBC continuity update.
+  bool fluid_averaged_density = false;
 };
 
 struct StemTank {

@@ -173,9 +173,10 @@ struct CoupledStem {
   std::shared_ptr<coupling::ArtificialAddedMass> added_mass;
   std::shared_ptr<coupling::StemDriver> driver;
   coupling::StageCoupling stages = coupling::StageCoupling::CorrectorOnly;
-  double filter_time = 0.0;        // [s] of the added mass's acceleration filter
-  bool hydrostatic_split = false;  // <coupling hydrostatic="exact">
-  std::string where;               // file:line: <coupling> in <stem ...>: (for errors)
+  double filter_time = 0.0;             // [s] of the added mass's acceleration filter
+  bool hydrostatic_split = false;       // <coupling hydrostatic="exact">
+  bool fluid_averaged_density = false;  // <coupling density="fluid_average">
+  std::string where;                    // file:line: <coupling> in <stem ...>: (for errors)
   std::size_t fluid_removed = 0;
   std::size_t written_records = 0;  // rows of driver->records() in the coupling CSV
   std::ofstream csv;                // <stem>_coupling.csv
@@ -209,6 +210,7 @@ std::unique_ptr<CoupledStem> make_coupled_stem(const casefile::CaseSpec& spec,
                   : coupling::StageCoupling::CorrectorOnly;
   c->filter_time = k.filter_time;
   c->hydrostatic_split = k.hydrostatic == casefile::StemCouplingSpec::Hydrostatic::Exact;
+  c->fluid_averaged_density = k.density == casefile::StemCouplingSpec::Density::FluidAverage;
   c->where = coupling_where(spec, stem);
   // The particles' geometry from the discretised model; with an added mass also the rotational
   // added inertia of the envelope, added to the segments' inertia (docs/COUPLING.md).
@@ -306,8 +308,21 @@ void add_coupled_stems(sph::Scene<3>& scene, std::vector<std::unique_ptr<Coupled
     c.driver->set_added_mass(c.added_mass, c.filter_time);
     // mDBC: the stem particles mirror across the stem's (envelope's) surface; offsets kept in
     // the segment frames (coupling::StemDriver::enable_mdbc_ghosts).
-    if (scene.options.boundary == sph::BoundaryMethod::Mdbc)
+    if (scene.options.boundary == sph::BoundaryMethod::Mdbc) {
+      if (c.fluid_averaged_density) {
+        throw casefile::CaseError(c.where +
+                                  "density=\"fluid_average\" with the fluid's boundary=\"mdbc\": "
+                                  "both set the stem particles' density; allowed: "
+                                  "density=\"continuity\" with mdbc (the stem mirrors its ghost "
+                                  "nodes), or boundary=\"dbc\"");
+      }
       c.driver->enable_mdbc_ghosts(2 * sph::smoothing_length<3>(scene.options.coefh, dp), p);
+    }
+    if (c.fluid_averaged_density) {
+      const sph::FluidModel<3> fm = sph::make_fluid_model(scene.options);
+      c.driver->enable_fluid_averaged_density(fm.kernel, scene.domain, fm.eos,
+                                              scene.options.gravity.cast<double>());
+    }
     if (c.hydrostatic_split) {
       const sph::Vec<3> g = scene.options.gravity;
       if (!(g.z() < 0.0) || g.head<2>().norm() > 1e-12 * std::abs(g.z())) {

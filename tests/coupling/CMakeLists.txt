@@ -8,6 +8,7 @@ add_executable(test_coupling
   test_stem_mdbc.cpp
   test_hydrostatic_split.cpp
   test_stem_drag.cpp
+  test_boundary_pressure.cpp
 )
 target_link_libraries(test_coupling PRIVATE GTest::gtest_main kelp_coupling kelp_app kelp_warnings)
 target_compile_definitions(test_coupling PRIVATE KELP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "coupling/stem_tank.hpp"
+#include "tests/coupling/mean_force.hpp"
 
 namespace kelp::coupling {
 namespace {
@@ -50,16 +51,10 @@ HydrostaticResult run_hydrostatic(double dp, double t_end, double average_from,
   StemTank tank = make_stem_tank(spec);
   const auto t0 = std::chrono::steady_clock::now();
   HydrostaticResult r;
-  double weight_time = 0.0;
   tank.sim->advance_to(average_from);
   const std::size_t first_record = tank.driver->records().size();
   tank.sim->advance_to(t_end);
-  const auto& records = tank.driver->records();
-  for (std::size_t k = first_record; k < records.size(); ++k) {
-    r.force += records[k].dt * records[k].force;
-    weight_time += records[k].dt;
-  }
-  r.force /= weight_time;
+  r.force = test::mean_force(tank.driver->records(), first_record);
   const double A = tank.driver->geometry().section_area();
   const double L = spec.rod.length;
   r.sealed = -spec.fluid.rho0 * tank.g * (kDepth - L) * A;

@@ -17,6 +17,7 @@
 #include "multibody/rod.hpp"
 #include "tests/casefile/case_text.hpp"
 #include "tests/casefile/coupled_tank_case.hpp"
+#include "tests/coupling/mean_force.hpp"
 #include "tools/sph_driver.hpp"
 
 namespace kelp::coupling {
@@ -228,13 +229,7 @@ TEST(HydrostaticSplit, ResolvedTankGivesTheSealedBaseForceAndStaysUpright) {
   tank.sim->advance_to(0.02);
   const std::size_t first = tank.driver->records().size();
   tank.sim->advance_to(0.05);
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  double time = 0.0;
-  for (std::size_t k = first; k < tank.driver->records().size(); ++k) {
-    mean += tank.driver->records()[k].dt * tank.driver->records()[k].force;
-    time += tank.driver->records()[k].dt;
-  }
-  mean /= time;
+  const Eigen::Vector3d mean = test::mean_force(tank.driver->records(), first);
   const double A = tank.driver->geometry().section_area();
   const double sealed = -spec.fluid.rho0 * tank.g * (kDepth - 0.25) * A;
   std::printf("split: mean force (%.4g, %.4g, %.5g) N, sealed-base %.5g N (%+.3f %%)\n", mean.x(),
