@@ -52,15 +52,21 @@ struct CouplingRecord {
 
 // Stability guard of one coupled stem: the run stops when the stem's kinetic + elastic energy
 // grows by at least `growth_per_window` in each of `windows` consecutive windows of `window`
-// seconds (a sustained exponential growth of rate >= ln(growth_per_window) / window, 20 1/s by
+// seconds (a sustained exponential growth of rate >= ln(growth_per_window) / window, 35 1/s by
 // default) while above the energy of the whole stem moving at `floor_speed`. The forcing of a
 // case (waves of period ~1 s, a stem set swinging) cannot grow the energy that fast for that
-// long; the partitioned exchange's instabilities do (docs/COUPLING.md, "Stability guard").
+// long; the partitioned exchange's instabilities do (64-140 1/s measured; docs/COUPLING.md,
+// "Stability guard").
 struct StemGuardOptions {
   bool enabled = true;
-  double window = 0.02;            // [s]
-  double growth_per_window = 1.5;  // [-] energy ratio across one window
-  int windows = 4;                 // consecutive growing windows that stop the run
+  double window = 0.02;  // [s]
+  // [-] energy ratio across one window. A stem that a wave pushes through its rest state
+  // (slow, near upright) gains energy like t^2 from there (its kinetic energy; the bending and
+  // buoyancy potential grow like t^4 but start far smaller): ratios ((k+1)/k)^2 over
+  // consecutive windows, at most 3 of them >= 2, so it cannot trip the default; at 1.5 it
+  // gives 4-5 and did (a wave's first swing in the short flume, 27-36 1/s).
+  double growth_per_window = 2.0;
+  int windows = 4;  // consecutive growing windows that stop the run
   // [m/s] energies below 1/2 m_stem floor_speed^2 are ignored: the response of a stem at rest
   // to the start-up pressure transients (growing from round-off, 1e-10 -> 1e-2 N in 0.06 s in
   // the short flume) moves it at a few mm/s and grows as fast as an instability.

@@ -282,6 +282,33 @@ std::vector<double> stem_densities(const sph::ParticleSet<3>& p, const CoupledSt
   return rho;
 }
 
+// A coupled stem whose segments are shorter than this many dp carries one layer of particles
+// per segment (docs/COUPLING.md, "Stem in waves": such a coarse stem folded in waves).
+constexpr double kMinSegmentLayers = 2.0;
+
+// Warnings about the coupled stems of a 3D fluid case (printed by kelp run and kelp info).
+std::vector<std::string> coupled_stem_warnings(const casefile::CaseSpec& spec) {
+  std::vector<std::string> out;
+  if (!spec.fluid || spec.fluid->dimension != 3)
+    return out;
+  const double dp = spec.fluid->dp;
+  for (const casefile::StemCaseSpec& stem : spec.stems) {
+    const double segment = stem.rod.length / stem.rod.segments;
+    if (segment < kMinSegmentLayers * dp * (1.0 - 1e-9)) {
+      std::ostringstream w;
+      w << "<stem name=\"" << stem.rod.name << "\"> (line " << stem.line << "): segments of "
+        << segment << " m are shorter than " << kMinSegmentLayers
+        << " dp = " << kMinSegmentLayers * dp
+        << " m, so each carries one layer of particles and the fluid "
+        << "holds its rocking poorly (at dp = 0.025 m the 10-segment reference stem folded in "
+           "waves, 5 segments did not; docs/COUPLING.md); use segments <= "
+        << static_cast<int>(std::floor(stem.rod.length / (kMinSegmentLayers * dp) + 1e-9));
+      out.push_back(w.str());
+    }
+  }
+  return out;
+}
+
 // Carves the fluid of every stem, then adds the stems' particles (ids stay valid: carving
 // renumbers) with their densities, and makes the drivers.
 void add_coupled_stems(sph::Scene<3>& scene, std::vector<std::unique_ptr<CoupledStem>>& stems) {
@@ -518,6 +545,8 @@ RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) 
            << c->geometry.section_area() << " m^2), " << c->fluid_removed
            << " fluid particles carved\n";
     }
+    for (const std::string& w : coupled_stem_warnings(spec))
+      *log << "kelp: warning: " << w << "\n";
     *log << std::flush;
   }
 
@@ -643,6 +672,8 @@ void print_scene_extras(const casefile::CaseSpec& spec, const sph::Scene<D>& sce
     out << std::setprecision(5) << "  damping zone: x from " << z.start << " m to " << z.end
         << " m, beta = " << z.beta << " 1/s\n";
   }
+  for (const std::string& w : coupled_stem_warnings(spec))
+    out << "  warning: " << w << "\n";
 }
 
 template <int D>

@@ -2,7 +2,7 @@
 <!--
   The reference test Sr07_T14_H09 (issue 5, /work/shared/mission/reference-study.md): regular
   waves H = 0.09 m, T = 1.40 s in h = 0.35 m (wavelength 2.28 m, kh = 0.96) on the reference
-  stem (L = 0.25 m, D = 0.01 m, E = 0.82 MPa, nu = 0.5, rho_s = 290 kg/m^3, 10 Hencky segments)
+  stem (L = 0.25 m, D = 0.01 m, E = 0.82 MPa, nu = 0.5, rho_s = 290 kg/m^3, 5 segments at the default dp)
   clamped upright on the bed and two-way coupled to a 3D SPH fluid (docs/COUPLING.md).
 
   Flume (the layout of xmlcases/flume3d_regular.xml, docs/WAVES.md): piston paddle face at
@@ -32,6 +32,9 @@
      dp = D/4: --set fluid.dp=0.0025    --set stem.coupling.envelope=0.01
      dp = D/5: --set fluid.dp=0.002     --set stem.coupling.envelope=0.01
      dp = D/6: --set fluid.dp=0.0016666666666666668 --set stem.coupling.envelope=0.01
+  plus --set stem.segments=20 (or more) at those: the default 5 segments are 2 dp = 0.05 m long
+  at dp = 0.025 m, the shortest that carries two layers of particles (with one layer, 10
+  segments, the coarse stem folded in waves; kelp warns below 2 dp, docs/COUPLING.md).
   Every coordinate below is a multiple of 0.025 m and of 0.01 m, so the lattice (and the
   stem's base on a lattice corner) stays exact for all of them. Particle counts, dt and
   projected wall times: docs/COUPLING.md. The short flume for the CI test:
@@ -43,7 +46,7 @@
   <solver rtol="1e-4" atol="1e-9"/>
   <run mode="dynamic" end_time="13" output_interval="0.07"/>
   <stem name="stem" length="0.25" diameter="0.01" youngs_modulus="0.82e6" poisson_ratio="0.5"
-        density="290" segments="10" base="2.25 0.15 0" direction="0 0 1">
+        density="290" segments="5" base="2.25 0.15 0" direction="0 0 1">
     <coupling envelope="0.05" lattice="cartesian" fill="filled" added_mass="1" filter_time="0.05"
               stages="corrector_only"/>
   </stem>

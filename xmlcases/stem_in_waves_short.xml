@@ -18,9 +18,11 @@
   flow (midway to its periodic image). Everything else as in stem_in_waves.xml: dp 0.025 m,
   envelope 0.05 m, added-mass filter 0.05 s and artificial viscosity (both needed for a stable
   exchange, docs/COUPLING.md), coefsound 10.
-  About 29 000 particles, dt ~ 4e-4 s: ~25 min per simulated 3.4 s on one core. Known problem:
-  the coarse stem sways periodically for two waves, then folds sideways and the run stops at
-  t = 3.4 s (docs/COUPLING.md, "Stem in waves").
+  The stem has 5 segments (2 dp = 0.05 m each, two layers of particles): with 10 (one layer
+  each) it folded after two waves and the run stopped at t = 3.4 s; with 5 it sways for the
+  whole run (docs/COUPLING.md, "Stem in waves").
+  About 29 000 particles, dt ~ 4e-4 s: the 5.6 s took 21 min on one core (15 Dec 2026), half of
+  it in the stem's IDA after t ~ 4.5 s (the lateral force's 30-50 Hz noise).
 -->
 <kelp name="stem_in_waves_short"
       description="Coarse stem in waves in a short 3D SPH flume (paddle to stem 0.75 m, 1-wavelength beach), H 0.09 m, T 1.4 s, h 0.35 m">
@@ -28,7 +30,7 @@
   <solver rtol="1e-4" atol="1e-9"/>
   <run mode="dynamic" end_time="5.6" output_interval="0.07"/>
   <stem name="stem" length="0.25" diameter="0.01" youngs_modulus="0.82e6" poisson_ratio="0.5"
-        density="290" segments="10" base="0.75 0.15 0" direction="0 0 1">
+        density="290" segments="5" base="0.75 0.15 0" direction="0 0 1">
     <coupling envelope="0.05" lattice="cartesian" fill="filled" added_mass="1" filter_time="0.05"
               stages="corrector_only"/>
   </stem>

@@ -9,11 +9,13 @@ add_executable(test_coupling
   test_hydrostatic_split.cpp
   test_stem_drag.cpp
   test_boundary_pressure.cpp
+  test_stem_in_waves.cpp
 )
 target_link_libraries(test_coupling PRIVATE GTest::gtest_main kelp_coupling kelp_app kelp_warnings)
 target_compile_definitions(test_coupling PRIVATE KELP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_coupling TEST_FILTER "-*Validation*" PROPERTIES LABELS coupling
                      ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
+# The stem in waves runs ~21 min on one core: past CTest's default 1500 s limit when loaded.
 gtest_discover_tests(test_coupling TEST_FILTER "*Validation*" TEST_SUFFIX _validation
-                     PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1
+                     PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 5400
                      DISCOVERY_TIMEOUT 60)
