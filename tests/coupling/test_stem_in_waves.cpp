@@ -16,12 +16,14 @@
 // - the lag of the tip behind the velocity: from a drag-held response (in phase with u) to an
 //   inertia-held one (ahead, the force ~ du/dt): within the Morison lags for C_D from 1 to 3
 //   (Sarpkaya's range for a cylinder at the envelope's Keulegan-Carpenter number U T / D_env
-//   ~ 5), widened by 0.03 T (the two models' wave phases). Measured 15 Dec 2026 (the Morison
-//   band -0.091 ... +0.030 T): SPH -0.044 T; sway 58.5 mm against 59.9 mm.
+//   ~ 5), widened by 0.03 T (the two models' wave phases). Measured 15 Dec 2026 (this test,
+//   1334 s on one core, window 2.69-5.6 s): sway period 1.3911 s, u 1.3883 s; sway first
+//   harmonic 59.7 mm against the scaled Morison 60.0 mm (-0.5 %); the tip 0.041 T ahead of u,
+//   in the Morison band -0.091 ... +0.030 T.
 // Also: the run completes (no guard, IDA or SPH stop), the tip sways and the flow oscillates at
 // the paddle's period (zero-up-crossing periods within 3 %).
-// Too long for the default suite (~29 000 particles, 5.6 s: 10-20 min on one core): label
-// validation.
+// Too long for the default suite (~29 000 particles, 5.6 s: ~22 min on one core, half of it
+// the stem's IDA in the last waves): label validation.
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -170,7 +172,10 @@ TEST(StemInWavesValidation, TipSwaysAtTheWavePeriodAsTheEnvelopesMorisonModel) {
       100 * (std::abs(zx[1]) - expected_sway) / expected_sway, flow.waves, flow.period,
       std::abs(zu[1]), stokes.u_amplitude(kGaugeZ), lag / period, low.lag / period,
       high.lag / period, run.wall_seconds);
-  ASSERT_GE(sway.waves, 2);
+  // The window holds 2.1 periods: one complete zero-up-crossing wave (two would need the first
+  // crossing within 0.1 T of its start); the harmonic fits use the whole window.
+  ASSERT_GE(sway.waves, 1);
+  ASSERT_GE(flow.waves, 1);
   EXPECT_NEAR(sway.period, period, kPeriodTolerance * period);
   EXPECT_NEAR(flow.period, period, kPeriodTolerance * period);
   EXPECT_NEAR(std::abs(zx[1]), expected_sway, kSwayTolerance * expected_sway);
