@@ -55,6 +55,13 @@ sph::Domain<3> open_domain() {
   return d;
 }
 
+// p_w of the one boundary particle `slot` at x, at rest under gravity along -z.
+double still_pressure(const sph::ParticleSet<3>& p, std::size_t slot, const Eigen::Vector3d& x,
+                      const sph::Domain<3>& domain) {
+  return fluid_averaged_pressures(p, {slot}, {x}, {Eigen::Vector3d::Zero()}, kernel(), domain,
+                                  eos(), Eigen::Vector3d(0, 0, -kG))[0];
+}
+
 // A boundary particle appended at x; returns its slot.
 std::size_t add_wall(sph::ParticleSet<3>& p, const Eigen::Vector3d& x) {
   p.add(sph::ParticleKind::MovingBoundary, x, sph::Vec<3>::Zero(), kRho0, kRho0 * std::pow(kDp, 3),
@@ -120,43 +127,30 @@ TEST(FluidAveragedPressure, SeesTheFluidAcrossAPeriodicBoundary) {
   periodic.hi = Eigen::Vector3d(0.1, 0.3, 0.3);
   periodic.periodic = {true, false, false};
   const Eigen::Vector3d x(0.0, 0.05, 0.04);  // on the seam, among fluid both ways
-  const std::vector<std::size_t> slots = {add_wall(p, x)};
-  const std::vector<double> seam =
-      fluid_averaged_pressures(p, slots, {x}, {Eigen::Vector3d::Zero()}, kernel(), periodic, eos(),
-                               Eigen::Vector3d(0, 0, -kG));
-  const std::vector<double> open =
-      fluid_averaged_pressures(p, slots, {x}, {Eigen::Vector3d::Zero()}, kernel(), open_domain(),
-                               eos(), Eigen::Vector3d(0, 0, -kG));
+  const std::size_t slot = add_wall(p, x);
+  const double seam = still_pressure(p, slot, x, periodic);
+  const double open = still_pressure(p, slot, x, open_domain());
   const double expected = kRho0 * kG * (kSurface - x.z());
-  EXPECT_NEAR(seam[0], expected, 1e-3 * expected);
-  // Without the period the same particle sees only the +x half: still hydrostatic, so the
-  // average alone cannot tell; the count of contributing neighbours can: check the weights
-  // differ through the pressure of a fluid made non-hydrostatic on the far side.
+  EXPECT_NEAR(seam, expected, 1e-3 * expected);
+  // Still water is hydrostatic on both sides, so the average cannot tell whether the far side
+  // was seen: raise the pressure of the fluid beyond x = 0.05 by 500 Pa, which only the
+  // periodic images (x near 0.1, seen at x < 0) bring within reach.
   sph::ParticleSet<3> q = p;
   for (std::size_t b = 0; b + 1 < q.size(); ++b) {
     if (q.pos[b].x() > 0.05)
-      q.rho[b] = eos().density(eos().pressure(q.rho[b]) + 500.0);  // +500 Pa beyond x = 0.05
+      q.rho[b] = eos().density(eos().pressure(q.rho[b]) + 500.0);
   }
-  const std::vector<double> seam_q =
-      fluid_averaged_pressures(q, slots, {x}, {Eigen::Vector3d::Zero()}, kernel(), periodic, eos(),
-                               Eigen::Vector3d(0, 0, -kG));
-  const std::vector<double> open_q =
-      fluid_averaged_pressures(q, slots, {x}, {Eigen::Vector3d::Zero()}, kernel(), open_domain(),
-                               eos(), Eigen::Vector3d(0, 0, -kG));
-  EXPECT_NEAR(open_q[0], open[0], 1e-6 * expected);  // the far side is out of reach
-  // Through the period, half the neighbours (those at x < 0, images of x near 0.1) carry +500.
-  EXPECT_GT(seam_q[0] - seam[0], 0.3 * 500.0);
-  EXPECT_LT(seam_q[0] - seam[0], 0.7 * 500.0);
+  EXPECT_NEAR(still_pressure(q, slot, x, open_domain()), open, 1e-6 * expected);
+  // Through the period, half the neighbours (those at x < 0) carry +500 Pa.
+  const double raised = still_pressure(q, slot, x, periodic) - seam;
+  EXPECT_GT(raised, 0.3 * 500.0);
+  EXPECT_LT(raised, 0.7 * 500.0);
 }
 
 TEST(FluidAveragedPressure, NoFluidWithinTheSupportGivesTheSurfacePressure) {
   sph::ParticleSet<3> p = still_block();
   const Eigen::Vector3d x(0.05, 0.05, 0.2);  // 0.1 m above the water, > 2h
-  const std::vector<std::size_t> slots = {add_wall(p, x)};
-  const std::vector<double> pw =
-      fluid_averaged_pressures(p, slots, {x}, {Eigen::Vector3d::Zero()}, kernel(), open_domain(),
-                               eos(), Eigen::Vector3d(0, 0, -kG));
-  EXPECT_EQ(pw[0], 0.0);
+  EXPECT_EQ(still_pressure(p, add_wall(p, x), x, open_domain()), 0.0);
 }
 
 // The coupled tank at dp = D (as HydrostaticTank.ForceOnTheStemIsThePressureOnItsTop) with the
