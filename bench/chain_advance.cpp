@@ -2,10 +2,12 @@
 // coupling will call it) of the reference stem swaying in its first mode under a steady
 // uniform coupling wrench, for N = 10, 40, 100, 200. Prints wall time and IDA work per advance;
 // the figures are recorded in bench/RESULTS.md.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <random>
 #include <vector>
 
 #include "multibody/chain_system.hpp"
@@ -61,6 +63,52 @@ Figures run(int segments, double damping_time, int warmup, int advances,
   return f;
 }
 
+// The coupled stem's advance as the coarse waves case sees it: N = 5, dt = 4.5e-4 s, the
+// envelope's added mass folded into the density (rho_s + rho_w (D_env/D)^2 with D_env = 5 D),
+// and per-segment wrenches that jump at every advance: a 0.05 N swing at the wave period plus
+// seeded Gaussian noise of `noise` N (torques 0.025 m x that), as the SPH force jitters.
+// `restart`: ChainSystem::restart() at each advance, as StemDriver does, or one BDF history.
+Figures run_coupled(double noise, bool restart, int advances, const ChainOptions& options) {
+  constexpr int kSegments = 5;
+  constexpr double kDt = 4.5e-4;            // [s] fluid step of stem_in_waves_short.xml
+  constexpr double kWaterDensity = 1000.0;  // [kg/m^3]
+  constexpr double kEnvelopeRatio = 5.0;    // D_env / D
+  constexpr double kWavePeriod = 1.4;       // [s]
+  constexpr double kSwing = 0.05;           // [N] per segment
+  constexpr double kLever = 0.025;          // [m] torque = lever x force noise
+  kelp::mb::RodSpec spec = reference_rod(kSegments, 0.0);
+  spec.density += kWaterDensity * kEnvelopeRatio * kEnvelopeRatio;
+  const kelp::mb::ChainModel model = kelp::mb::discretise(spec);
+  ChainSystem chain(model, options);
+  chain.start(kelp::mb::rest_state(model));
+  std::mt19937 rng(1);
+  std::normal_distribution<double> gauss;
+  std::vector<Wrench> wrenches(kSegments);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < advances; ++k) {
+    const double t = k * kDt;
+    for (auto& w : wrenches) {
+      w.force =
+          Eigen::Vector3d(kSwing * std::sin(2.0 * M_PI * t / kWavePeriod) + noise * gauss(rng),
+                          noise * gauss(rng), 0.0);
+      w.torque = Eigen::Vector3d(kLever * noise * gauss(rng), kLever * noise * gauss(rng), 0.0);
+    }
+    const double last_step = chain.stats().last_step;
+    chain.set_segment_wrenches(wrenches);
+    if (restart)
+      chain.restart(std::min(last_step, kDt));
+    chain.advance_to((k + 1) * kDt);
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  const kelp::mb::IntegratorStats after = chain.stats();
+  Figures f;
+  f.us_per_advance = std::chrono::duration<double, std::micro>(t1 - t0).count() / advances;
+  f.steps = static_cast<double>(after.steps) / advances;
+  f.residuals = static_cast<double>(after.residual_evals) / advances;
+  f.jacobians = static_cast<double>(after.jacobian_evals) / advances;
+  return f;
+}
+
 }  // namespace
 
 // Usage: bench_chain_advance [advances = 2000] [damping_time = 0 s (undamped)]
@@ -85,6 +133,28 @@ int main(int argc, char** argv) {
       base = f.us_per_advance;
     std::printf("%5d %14.1f %12.2f %12.1f %12.3f %10.2f\n", n, f.us_per_advance, f.steps,
                 f.residuals, f.jacobians, f.us_per_advance / base);
+    std::fflush(stdout);
+  }
+
+  ChainOptions coupled;  // the waves case's <solver rtol="1e-4" atol="1e-9"/>
+  coupled.integrator.rtol = 1e-4;
+  coupled.atol_position = 1e-9;
+  std::printf(
+      "\ncoupled stem (N = 5, dt = 4.5e-4 s, added mass in the density), wrenches jumping at "
+      "every advance, %d advances, rtol %.0e, atol_position %.0e m\n",
+      advances, coupled.integrator.rtol, coupled.atol_position);
+  std::printf("%9s %9s %14s %12s %12s %12s %12s\n", "noise [N]", "BDF", "us/advance", "steps/adv",
+              "res/adv", "jac/adv", "restart gain");
+  for (double noise : {0.0, 0.005, 0.05}) {
+    const Figures kept = run_coupled(noise, false, advances, coupled);
+    const Figures restarted = run_coupled(noise, true, advances, coupled);
+    for (const Figures* f : {&kept, &restarted}) {
+      std::printf("%9.3g %9s %14.1f %12.2f %12.1f %12.3f", noise, f == &kept ? "kept" : "restarted",
+                  f->us_per_advance, f->steps, f->residuals, f->jacobians);
+      if (f == &restarted)
+        std::printf(" %12.2f", kept.us_per_advance / restarted.us_per_advance);
+      std::printf("\n");
+    }
     std::fflush(stdout);
   }
   return 0;

@@ -4,6 +4,8 @@
 //   bench_coupled_step [dp=0.005] [width=0.06] [depth=0.35] [t_end=0.2] [average_from=0.1]
 //                      [segments=10] [corrector_only|each_stage] [rtol=1e-4]
 //                      [damping_time=0]
+// Environment: KELP_BENCH_ADDED_MASS, KELP_BENCH_FILTER, KELP_BENCH_TIP_SPEED, KELP_BENCH_RHO_S,
+// KELP_BENCH_E (stem overrides), KELP_BENCH_KEEP_BDF=1 (no IDA restart per advance).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -46,6 +48,10 @@ int main(int argc, char** argv) {
   spec.stages =
       each_stage ? coupling::StageCoupling::EachStage : coupling::StageCoupling::CorrectorOnly;
   coupling::StemTank tank = coupling::make_stem_tank(spec);
+  // KELP_BENCH_KEEP_BDF=1: one BDF history across the advances (before 15 Dec 2026) instead of
+  // restarting the chain's IDA at each advance.
+  if (const char* keep = std::getenv("KELP_BENCH_KEEP_BDF"))
+    tank.driver->restart_chain_each_advance = std::atoi(keep) == 0;
   const auto& p = tank.sim->particles();
   const auto& geo = tank.driver->geometry();
   std::printf(

@@ -262,9 +262,17 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
   } else {
     const mb::ChainState before = chain_->state();
     const double t0 = held ? held_time_ : chain_->time();
+    const long steps_before = chain_->stats().steps;
+    const Eigen::Vector3d force_before = last_force_sum_;
     if (!held) {
       const auto t_chain = Clock::now();
+      // The held wrenches jump here: restart IDA from consistent derivatives for them (first
+      // step: its last one, capped at the advance) instead of carrying the BDF history across
+      // the jump, which cuts its step to resolve the jump's kink at every advance.
+      const double last_step = chain_->stats().last_step;
       chain_->set_segment_wrenches(wrenches_);
+      if (restart_chain_each_advance)
+        chain_->restart(std::min(last_step, t - t0));
       chain_->advance_to(t);
       chain_time = seconds_since(t_chain);
       chain_seconds_ += chain_time;
@@ -309,6 +317,7 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
       rec.work = work;
       rec.base_force = chain_->base_reaction_force();
       rec.base_moment = clamp_moment(chain_->model(), after);
+      rec.ida_steps = chain_->stats().steps - steps_before;
       records_.push_back(rec);
     }
     placed_ = after;
@@ -316,15 +325,65 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
       place(placed_, p);
     if (averaged_)
       set_fluid_averaged_density(p);
+    last_force_sum_ = force_sum_;
     exchange_seconds_ += seconds_since(t_start) - chain_time;
-    if (!held)
+    if (!held) {
+      check_work(t, dt, chain_->stats().steps - steps_before, force_before);
       check_growth(t);
+    }
     return;
   }
   place(placed_, p);
   if (averaged_)
     set_fluid_averaged_density(p);
   exchange_seconds_ += seconds_since(t_start) - chain_time;
+}
+
+void StemDriver::check_work(double t, double dt, long ida_steps,
+                            const Eigen::Vector3d& force_before) {
+  if (!guard.enabled || guard.max_mean_steps <= 0 || guard.crawl_advances < 1)
+    return;
+  const auto window = static_cast<std::size_t>(guard.crawl_advances);
+  if (crawl_steps_.size() < window) {
+    crawl_steps_.push_back(ida_steps);
+  } else {
+    crawl_steps_[crawl_next_] = ida_steps;
+    crawl_next_ = (crawl_next_ + 1) % window;
+  }
+  if (crawl_steps_.size() < window)
+    return;
+  long total = 0;
+  for (long n : crawl_steps_)
+    total += n;
+  const double mean = static_cast<double>(total) / static_cast<double>(window);
+  if (mean <= static_cast<double>(guard.max_mean_steps))
+    return;
+  const long most = *std::max_element(crawl_steps_.begin(), crawl_steps_.end());
+  const mb::ChainModel& model = chain_->model();
+  const mb::IntegratorStats stats = chain_->stats();
+  const Eigen::Vector3d tip = chain_->tip();
+  double top_speed = 0.0;
+  for (const Eigen::Vector3d& v : chain_->state().velocity)
+    top_speed = std::max(top_speed, v.norm());
+  std::ostringstream m;
+  m << std::setprecision(3) << "stem '" << model.rod.name << "' crawls at t = " << t
+    << " s: its integrator needed a mean of " << mean << " IDA steps per fluid step over the "
+    << window << " latest (more than the guard's " << guard.max_mean_steps << "; up to " << most
+    << ", the latest " << ida_steps << " for " << dt << " s, last step " << stats.last_step
+    << " s, BDF order " << stats.last_order << "), so the stem is being resolved on a time scale ~"
+    << mean << " times shorter than the step of the fluid force that drives it. "
+    << "Fluid force on the stem (" << force_sum_.x() << ", " << force_sum_.y() << ", "
+    << force_sum_.z() << ") N, changed by " << (force_sum_ - force_before).norm()
+    << " N since the previous advance; tip at (" << tip.x() << ", " << tip.y() << ", " << tip.z()
+    << ") m, fastest segment " << top_speed
+    << " m/s; the stem's first-mode time scale 1/omega_1 = " << chain_->time_scale()
+    << " s. Likely cause: motion at the segment scale that the explicit exchange does not hold "
+       "down: segments rocking in an unstable exchange (a light stem: fast segments, a large "
+       "force), or the stiffest modes of a stiff or finely segmented stem excited by the jumps "
+       "of the held fluid force. Remedies: Kelvin-Voigt joint damping (<stem damping_time>, "
+       "1 ms held a 1 GPa stem in tests/coupling/test_stem_drag.cpp), fewer and longer segments "
+       "(>= 2 dp), a larger <coupling filter_time> or added_mass, or a finer dp";
+  throw CouplingInstabilityError(m.str(), t);
 }
 
 void StemDriver::check_growth(double t) {

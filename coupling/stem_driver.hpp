@@ -48,6 +48,7 @@ struct CouplingRecord {
   // spring-damper's torque on segment 0, clamp_moment) [N m].
   Eigen::Vector3d base_force = Eigen::Vector3d::Zero();
   Eigen::Vector3d base_moment = Eigen::Vector3d::Zero();
+  long ida_steps = 0;  // the chain's IDA steps in this advance (0 for a held stem)
 };
 
 // Stability guard of one coupled stem: the run stops when the stem's kinetic + elastic energy
@@ -71,6 +72,13 @@ struct StemGuardOptions {
   // to the start-up pressure transients (growing from round-off, 1e-10 -> 1e-2 N in 0.06 s in
   // the short flume) moves it at a few mm/s and grows as fast as an instability.
   double floor_speed = 1e-2;
+  // Crawl guard: the run stops when the chain's IDA steps over the last `crawl_advances`
+  // advances (fluid steps) average more than `max_mean_steps`. A healthy coupled stem takes
+  // 3-30 per advance (the chain restarts at each advance), with rare single advances of ~500
+  // (docs/COUPLING.md, "Crawl guard"); a stem that IDA resolves on a time scale a hundred
+  // times shorter than the fluid step that drives it makes the run crawl. 0 disables it.
+  long max_mean_steps = 100;
+  int crawl_advances = 100;
 };
 
 // Thrown by StemDriver when its guard trips: the stem, the time, the energy growth, the likely
@@ -110,6 +118,10 @@ class StemDriver : public sph::BoundaryDriver<3> {
   double chain_seconds() const { return chain_seconds_; }
   double exchange_seconds() const { return exchange_seconds_; }
   bool keep_records = true;
+  // true: the chain's IDA restarts at every advance, where the held wrenches jump (BDF order
+  // 1, consistent derivatives); false: one BDF history across the jumps. Same solution within
+  // the tolerances; the restart is 1.5-8x cheaper (bench_chain_advance, docs/COUPLING.md).
+  bool restart_chain_each_advance = true;
   // true: the stem is a fixed boundary of its particles. The chain is never advanced and the
   // particles never moved (they stay where they were added, at rest); the fluid force is
   // summed and logged at every call that would advance the chain, as for the coupled stem
@@ -167,6 +179,7 @@ class StemDriver : public sph::BoundaryDriver<3> {
   void set_fluid_averaged_density(sph::ParticleSet<3>& p) const;
   // Feeds the guard the energy after an advance to t; throws CouplingInstabilityError.
   void check_growth(double t);
+  void check_work(double t, double dt, long ida_steps, const Eigen::Vector3d& force_before);
 
   std::shared_ptr<mb::ChainSystem> chain_;
   StemGeometry geometry_;
@@ -180,6 +193,7 @@ class StemDriver : public sph::BoundaryDriver<3> {
   mb::ChainState placed_;                   // the state the particles were last placed in
   std::vector<mb::Wrench> wrenches_;        // about the centres in placed_
   Eigen::Vector3d force_sum_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d last_force_sum_ = Eigen::Vector3d::Zero();  // force_sum_ of the last advance
   double power_ = 0.0;
   Eigen::Vector3d impulse_ = Eigen::Vector3d::Zero();
   double work_ = 0.0;
@@ -209,6 +223,8 @@ class StemDriver : public sph::BoundaryDriver<3> {
   double guard_window_energy_ = -1.0;
   double guard_potential_start_ = 0.0;  // hydrostatic split: potential at the first check
   std::vector<std::pair<double, double>> guard_growing_;  // (time, energy)
+  std::vector<long> crawl_steps_;  // IDA steps of the latest advances (ring of crawl_advances)
+  std::size_t crawl_next_ = 0;     // next slot of crawl_steps_
 };
 
 }  // namespace kelp::coupling

@@ -48,10 +48,14 @@ void ChainSystem::start(const ChainState& state, double t) {
   started_ = true;
 }
 
-void ChainSystem::restart() {
+void ChainSystem::restart(double initial_step) {
   if (!started_)
     throw std::logic_error("ChainSystem::restart before start");
-  start(state(), time());
+  const int n = dae_.size();
+  std::vector<double> y(integrator_.y(), integrator_.y() + n), yp(n, 0.0);
+  const double t = time();
+  dae_.consistent_initial_values(t, y.data(), yp.data());
+  integrator_.initialize(t, y, yp, initial_step);
 }
 
 void ChainSystem::advance_to(double t) {

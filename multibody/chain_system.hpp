@@ -38,8 +38,11 @@ class ChainSystem {
   // Starts (or restarts) at time t from a kinematic state whose joints are assembled and
   // whose velocities satisfy the joints; computes consistent multipliers and derivatives.
   void start(const ChainState& state, double t = 0.0);
-  // Restarts from the current state (after changing loads), discarding the BDF history.
-  void restart();
+  // Restarts from the current state (after changing loads or wrenches), discarding the BDF
+  // history: consistent multipliers and derivatives for the loads now set, first step
+  // `initial_step` [s] (0: the chain's own hint). The coupling restarts at every advance
+  // because its held wrenches jump there (docs/COUPLING.md, "The stem's integrator").
+  void restart(double initial_step = 0.0);
   // Integrates to time t. Throws IntegrationError with a diagnosis when IDA fails.
   void advance_to(double t);
 

@@ -139,7 +139,7 @@ IdaIntegrator::IdaIntegrator(DaeSystem& system, const IntegratorOptions& options
 IdaIntegrator::~IdaIntegrator() = default;
 
 void IdaIntegrator::initialize(double t0, const std::vector<double>& y,
-                               const std::vector<double>& yp) {
+                               const std::vector<double>& yp, double initial_step) {
   const auto n = static_cast<std::size_t>(system_.size());
   if (y.size() != n || yp.size() != n)
     throw std::invalid_argument("IDA initial vector size");
@@ -165,9 +165,11 @@ void IdaIntegrator::initialize(double t0, const std::vector<double>& y,
       check(IDASetMaxStep(mem, options_.max_step), "IDASetMaxStep");
     initialized_ = true;
   } else {
+    before_restart_ = stats();
     check(IDAReInit(mem, t0, impl_->y.get(), impl_->yp.get()), "IDAReInit");
   }
-  check(IDASetInitStep(mem, system_.initial_step_hint()), "IDASetInitStep");
+  check(IDASetInitStep(mem, initial_step > 0.0 ? initial_step : system_.initial_step_hint()),
+        "IDASetInitStep");
   time_ = t0;
 }
 
@@ -282,6 +284,13 @@ IntegratorStats IdaIntegrator::stats() const {
   IDAGetNumNonlinSolvConvFails(mem, &s.convergence_failures);
   IDAGetLastStep(mem, &s.last_step);
   IDAGetLastOrder(mem, &s.last_order);
+  const IntegratorStats& b = before_restart_;
+  s.steps += b.steps;
+  s.residual_evals += b.residual_evals;
+  s.jacobian_evals += b.jacobian_evals;
+  s.newton_iterations += b.newton_iterations;
+  s.error_test_failures += b.error_test_failures;
+  s.convergence_failures += b.convergence_failures;
   return s;
 }
 

@@ -47,14 +47,18 @@ class IdaIntegrator {
   IdaIntegrator(const IdaIntegrator&) = delete;
   IdaIntegrator& operator=(const IdaIntegrator&) = delete;
 
-  // Starts (or restarts, discarding the BDF history) from consistent y, y' at t0.
-  void initialize(double t0, const std::vector<double>& y, const std::vector<double>& yp);
+  // Starts (or restarts, discarding the BDF history) from consistent y, y' at t0. The first
+  // step tried is `initial_step` [s] when > 0, else the system's initial_step_hint().
+  void initialize(double t0, const std::vector<double>& y, const std::vector<double>& yp,
+                  double initial_step = 0.0);
   // Integrates exactly to t (IDA stop time: no step goes past t). Throws IntegrationError.
   void advance_to(double t);
 
   double time() const { return time_; }
   const double* y() const;
   const double* yp() const;
+  // Work since the first initialize(), summed over restarts (IDAReInit zeroes IDA's own
+  // counters); last_step and last_order are the current run's.
   IntegratorStats stats() const;
 
  private:
@@ -62,6 +66,7 @@ class IdaIntegrator {
   std::unique_ptr<Impl> impl_;
   DaeSystem& system_;
   IntegratorOptions options_;
+  IntegratorStats before_restart_;  // counters of the runs before the latest restart
   double time_ = 0.0;
   bool initialized_ = false;
 };

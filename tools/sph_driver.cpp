@@ -488,8 +488,9 @@ RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) 
       c->csv.open(path);
       if (!c->csv)
         throw io::OutputError("cannot write " + path);
-      c->csv << "time_s,dt_s,Fx_N,Fy_N,Fz_N,Mx_base_Nm,My_base_Nm,Mz_base_Nm,power_W,work_J,"
-                "Rx_clamp_N,Ry_clamp_N,Rz_clamp_N,MRx_clamp_Nm,MRy_clamp_Nm,MRz_clamp_Nm\n";
+      c->csv
+          << "time_s,dt_s,Fx_N,Fy_N,Fz_N,Mx_base_Nm,My_base_Nm,Mz_base_Nm,power_W,work_J,"
+             "Rx_clamp_N,Ry_clamp_N,Rz_clamp_N,MRx_clamp_Nm,MRy_clamp_Nm,MRz_clamp_Nm,ida_steps\n";
       c->csv << std::setprecision(10);
     }
   }
@@ -506,7 +507,7 @@ RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) 
                << r.force.z() << "," << r.moment.x() << "," << r.moment.y() << "," << r.moment.z()
                << "," << r.power << "," << r.work << "," << r.base_force.x() << ","
                << r.base_force.y() << "," << r.base_force.z() << "," << r.base_moment.x() << ","
-               << r.base_moment.y() << "," << r.base_moment.z() << "\n";
+               << r.base_moment.y() << "," << r.base_moment.z() << "," << r.ida_steps << "\n";
       }
       c->csv.flush();
     }

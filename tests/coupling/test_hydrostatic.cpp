@@ -297,6 +297,26 @@ TEST(HydrostaticTankValidation, LightStemIsStableWithTheRotationalAddedInertia) 
   expect_swing_decays(density_case(50.0, 0.005));
 }
 
+// Without the rotational added inertia the light stem's segments rock unstably. The energy
+// guard does not see it (the growth is not sustained window after window); IDA instead needs
+// ever more steps in isolated advances (15 per fluid step until 0.09 s, then single advances
+// of 1 513, 1 124 and 10 432 steps while the median stays at 15-18), and without the crawl
+// guard the run ended at t = 0.132 s in an IDA convergence failure (step 3e-17 s) after
+// ~250 s. The crawl guard stops it at 0.113 s (a mean of 125 steps over the last 100 fluid
+// steps), with the fluid force jumping by 4.7 N between steps and the fluid at 0.94 m/s.
+TEST(StemCrawlGuard, LightStemWithoutRotationalAddedInertiaStopsWithADiagnosis) {
+  SwingCase c = density_case(50.0, 0.005);
+  c.rotational = false;
+  c.end = 0.2;
+  const SwingResult r = swing(c);
+  ASSERT_TRUE(r.stopped) << "energy " << r.e0 << " -> " << r.e1 << " J";
+  EXPECT_LT(r.stop_time, c.end);
+  for (const char* word : {"stem 'reference' crawls at t = ", "IDA steps per fluid step",
+                           "a mean of", "fastest segment", "damping_time"}) {
+    EXPECT_NE(r.diagnosis.find(word), std::string::npos) << word << " in: " << r.diagnosis;
+  }
+}
+
 TEST(HydrostaticTankValidation, StiffStemWithAShortFilterStopsWithADiagnosis) {
   SwingCase stiff = stiffness_case(1e9, 0.005);
   stiff.end = 0.3;

@@ -24,6 +24,7 @@
 // the paddle's period (zero-up-crossing periods within 3 %).
 // Too long for the default suite (~29 000 particles, 5.6 s: ~22 min on one core, half of it
 // the stem's IDA in the last waves): label validation.
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -126,61 +127,135 @@ MorisonSway morison_sway(const casefile::CaseSpec& spec, double height, double p
   return {std::abs(z[1]), lag_behind(z[1], 0.0, period)};
 }
 
-TEST(StemInWavesValidation, TipSwaysAtTheWavePeriodAsTheEnvelopesMorisonModel) {
+// One coupled run of the short flume case and what the tests compare: the tip sway and the
+// velocity at the stem over [t0, end], and the envelope's Morison model for the same stem.
+struct WavesRun {
+  app::RunSummary run;
+  double period = 0.0, t0 = 0.0, t1 = 0.0;  // [s]
+  hydro::CrossingStats sway, flow;
+  std::complex<double> sway1, u1;  // first harmonics of the tip x [m] and of u [m/s]
+  double lag = 0.0;                // [s] of the tip behind u
+  double min_tip_z = 0.0;          // [m] lowest tip over the whole run
+  double length = 0.0;             // [m] the stem's
+  double wave_ratio = 0.0;         // u1 / Stokes u1 at the gauge
+  MorisonSway low, high;           // the Morison model at C_D = kCdLow, kCdHigh
+  double expected_sway = 0.0;      // [m] Morison (mean of the two) x wave_ratio
+};
+
+WavesRun run_short_flume(const std::string& tag, const std::vector<std::string>& overrides) {
+  WavesRun w;
   const std::string dir =
-      (std::filesystem::temp_directory_path() / "kelp_test_stem_in_waves").string();
+      (std::filesystem::temp_directory_path() / ("kelp_test_stem_in_waves" + tag)).string();
   std::filesystem::remove_all(dir);
-  const casefile::CaseSpec spec =
-      casefile::parse_case_file(std::string(KELP_SOURCE_DIR) + "/xmlcases/stem_in_waves_short.xml");
-  ASSERT_TRUE(spec.fluid && spec.fluid->wavemaker);
+  const casefile::CaseSpec spec = casefile::parse_case_file(
+      std::string(KELP_SOURCE_DIR) + "/xmlcases/stem_in_waves_short.xml", overrides);
+  EXPECT_TRUE(spec.fluid && spec.fluid->wavemaker);
+  if (!spec.fluid || !spec.fluid->wavemaker)
+    return w;
   const sph::WavemakerSceneSpec& paddle = *spec.fluid->wavemaker;
-  const double period = paddle.period;
+  w.period = paddle.period;
   const double depth = paddle.depth.value_or(spec.fluid->h_swl.value_or(0.0));
-  ASSERT_GT(depth, 0.0);
   const double stem_x = spec.stems.front().rod.base.x() - paddle.x;
+  w.length = spec.stems.front().rod.length;
 
   app::RunOptions options;
   options.output_dir = dir;
-  const app::RunSummary run = app::run_fluid_case(spec, options);
-  ASSERT_EQ(run.status, app::RunStatus::Completed) << run.diagnosis;
+  w.run = app::run_fluid_case(spec, options);
+  if (w.run.status != app::RunStatus::Completed)
+    return w;
 
-  std::vector<double> t_tip, x_tip, t_u, u;
+  std::vector<double> t_tip, x_tip, t_z, z_tip, t_u, u;
   read_columns(dir + "/stem_tip.csv", 1, t_tip, x_tip);
+  read_columns(dir + "/stem_tip.csv", 3, t_z, z_tip);
   read_columns(dir + "/gauge_u_stem_z0175.csv", 1, t_u, u);
+  w.min_tip_z = *std::min_element(z_tip.begin(), z_tip.end());
   // From the ramp's end plus the travel of the wave front to the stem and half a period.
-  const double t0 = paddle.ramp_periods * period + stem_x / kGroupSpeed + 0.5 * period;
-  const double t1 = spec.run.end_time;
-  const double omega = 2.0 * kPi / period;
-  const hydro::CrossingStats sway = hydro::zero_crossing_stats(t_tip, x_tip, t0, t1);
-  const hydro::CrossingStats flow = hydro::zero_crossing_stats(t_u, u, t0, t1);
-  const auto zx = hydro::harmonic_fit(t_tip, x_tip, omega, 2, t0, t1);
-  const auto zu = hydro::harmonic_fit(t_u, u, omega, 2, t0, t1);
-  const double lag = lag_behind(zx[1], std::arg(zu[1]), period);
+  w.t0 = paddle.ramp_periods * w.period + stem_x / kGroupSpeed + 0.5 * w.period;
+  w.t1 = spec.run.end_time;
+  const double omega = 2.0 * kPi / w.period;
+  w.sway = hydro::zero_crossing_stats(t_tip, x_tip, w.t0, w.t1);
+  w.flow = hydro::zero_crossing_stats(t_u, u, w.t0, w.t1);
+  w.sway1 = hydro::harmonic_fit(t_tip, x_tip, omega, 2, w.t0, w.t1)[1];
+  w.u1 = hydro::harmonic_fit(t_u, u, omega, 2, w.t0, w.t1)[1];
+  w.lag = lag_behind(w.sway1, std::arg(w.u1), w.period);
 
-  const hydro::StokesWave stokes(paddle.height, period, depth);
-  const double wave_ratio = std::abs(zu[1]) / stokes.u_amplitude(kGaugeZ);
-  const MorisonSway low = morison_sway(spec, paddle.height, period, depth, kCdLow);
-  const MorisonSway high = morison_sway(spec, paddle.height, period, depth, kCdHigh);
-  const double expected_sway = 0.5 * (low.first_harmonic + high.first_harmonic) * wave_ratio;
+  const hydro::StokesWave stokes(paddle.height, w.period, depth);
+  w.wave_ratio = std::abs(w.u1) / stokes.u_amplitude(kGaugeZ);
+  w.low = morison_sway(spec, paddle.height, w.period, depth, kCdLow);
+  w.high = morison_sway(spec, paddle.height, w.period, depth, kCdHigh);
+  w.expected_sway = 0.5 * (w.low.first_harmonic + w.high.first_harmonic) * w.wave_ratio;
   std::printf(
-      "window [%.2f, %.2f] s: tip sway %d waves, period %.4f s, first harmonic %.4g m (Morison "
+      "%s window [%.2f, %.2f] s: tip sway %d waves, period %.4f s, first harmonic %.4g m (Morison "
       "%.4g / %.4g m at C_D %g / %g, x u1 ratio %.3f: %.4g m, %+.1f %%); u: %d waves, period "
       "%.4f s, first harmonic %.4g m/s (Stokes %.4g); tip lags u by %.4f T (Morison %.4f ... "
-      "%.4f T); wall %.0f s\n",
-      t0, t1, sway.waves, sway.period, std::abs(zx[1]), low.first_harmonic, high.first_harmonic,
-      kCdLow, kCdHigh, wave_ratio, expected_sway,
-      100 * (std::abs(zx[1]) - expected_sway) / expected_sway, flow.waves, flow.period,
-      std::abs(zu[1]), stokes.u_amplitude(kGaugeZ), lag / period, low.lag / period,
-      high.lag / period, run.wall_seconds);
+      "%.4f T); lowest tip z %.4f m; wall %.0f s\n",
+      tag.c_str(), w.t0, w.t1, w.sway.waves, w.sway.period, std::abs(w.sway1), w.low.first_harmonic,
+      w.high.first_harmonic, kCdLow, kCdHigh, w.wave_ratio, w.expected_sway,
+      100 * (std::abs(w.sway1) - w.expected_sway) / w.expected_sway, w.flow.waves, w.flow.period,
+      std::abs(w.u1), stokes.u_amplitude(kGaugeZ), w.lag / w.period, w.low.lag / w.period,
+      w.high.lag / w.period, w.min_tip_z, w.run.wall_seconds);
+  return w;
+}
+
+TEST(StemInWavesValidation, TipSwaysAtTheWavePeriodAsTheEnvelopesMorisonModel) {
+  const WavesRun w = run_short_flume("", {});
+  ASSERT_EQ(w.run.status, app::RunStatus::Completed) << w.run.diagnosis;
   // The window holds 2.1 periods: one complete zero-up-crossing wave (two would need the first
   // crossing within 0.1 T of its start); the harmonic fits use the whole window.
-  ASSERT_GE(sway.waves, 1);
-  ASSERT_GE(flow.waves, 1);
-  EXPECT_NEAR(sway.period, period, kPeriodTolerance * period);
-  EXPECT_NEAR(flow.period, period, kPeriodTolerance * period);
-  EXPECT_NEAR(std::abs(zx[1]), expected_sway, kSwayTolerance * expected_sway);
-  EXPECT_GE(lag, std::min(low.lag, high.lag) - kLagMargin * period);
-  EXPECT_LE(lag, std::max(low.lag, high.lag) + kLagMargin * period);
+  ASSERT_GE(w.sway.waves, 1);
+  ASSERT_GE(w.flow.waves, 1);
+  EXPECT_NEAR(w.sway.period, w.period, kPeriodTolerance * w.period);
+  EXPECT_NEAR(w.flow.period, w.period, kPeriodTolerance * w.period);
+  EXPECT_NEAR(std::abs(w.sway1), w.expected_sway, kSwayTolerance * w.expected_sway);
+  EXPECT_GE(w.lag, std::min(w.low.lag, w.high.lag) - kLagMargin * w.period);
+  EXPECT_LE(w.lag, std::max(w.low.lag, w.high.lag) + kLagMargin * w.period);
+}
+
+// The extreme stems of the issue in the same waves, to 4.2 s (one period of full waves at the
+// stem after t0 = 2.69 s; ~9-10 min each on one core): each must complete (no guard, IDA or
+// SPH stop), stay upright (tip above 0.9 L: buoyancy and stiffness hold every one of them) and
+// sway by its own Morison model's first harmonic (same scaling and band as above; over one
+// period the zero-crossing period and the lag are not measurable to the test's margins).
+// Measured 15 Dec 2026 (runs of the same case, one core): see docs/COUPLING.md, "Extremes in
+// waves".
+constexpr double kExtremeEnd = 4.2;       // [s]
+constexpr double kUprightFraction = 0.9;  // [-] lowest tip z / L
+
+void expect_stable_in_waves(const std::string& tag, const std::string& stem_override) {
+  const WavesRun w =
+      run_short_flume(tag, {stem_override, "run.end_time=" + std::to_string(kExtremeEnd)});
+  ASSERT_EQ(w.run.status, app::RunStatus::Completed) << w.run.diagnosis;
+  EXPECT_GT(w.min_tip_z, kUprightFraction * w.length);
+  EXPECT_NEAR(std::abs(w.sway1), w.expected_sway, kSwayTolerance * w.expected_sway);
+}
+
+TEST(StemInWavesValidation, VeryLightStemSwaysStably) {
+  expect_stable_in_waves("_light", "stem.density=50");
+}
+TEST(StemInWavesValidation, HeavyStemSwaysStably) {
+  expect_stable_in_waves("_heavy", "stem.density=3000");
+}
+TEST(StemInWavesValidation, VerySoftStemSwaysStably) {
+  expect_stable_in_waves("_soft", "stem.youngs_modulus=5e4");
+}
+
+// The very stiff stem (1 GPa) is not stable in these waves: from t ~ 3.4 s the fluid's dt falls
+// (4.4e-4 -> 7e-5 s by 3.7 s), single advances of the stem need 3 000-18 000 IDA steps, and the
+// fluid force grows to -5.7 N (wave forces here are ~1 N) with the tip 19 mm back by 3.9 s
+// (a run without the crawl guard, 1211 s of wall time to get there). The crawl guard stops it:
+// the chain's IDA steps over 100 fluid steps average 139 at t = 3.58 s (from that run's
+// ida_steps column). The run must stop with that diagnosis before the end.
+TEST(StemInWavesValidation, VeryStiffStemStopsWithTheCrawlDiagnosis) {
+  const WavesRun w = run_short_flume(
+      "_stiff", {"stem.youngs_modulus=1e9", "run.end_time=" + std::to_string(kExtremeEnd)});
+  ASSERT_EQ(w.run.status, app::RunStatus::Failed);
+  EXPECT_LT(w.run.end_time, kExtremeEnd);
+  for (const char* word :
+       {"stem 'stem' crawls at t = ", "IDA steps per fluid step", "damping_time"}) {
+    EXPECT_NE(w.run.diagnosis.find(word), std::string::npos) << word << " in: " << w.run.diagnosis;
+  }
+  std::printf("stopped at t = %.4f s after %.0f s: %s\n", w.run.end_time, w.run.wall_seconds,
+              w.run.diagnosis.c_str());
 }
 
 }  // namespace

@@ -68,7 +68,7 @@ class CoupledCli(unittest.TestCase):
         self.assertEqual(head, ["time_s", "dt_s", "Fx_N", "Fy_N", "Fz_N", "Mx_base_Nm",
                                 "My_base_Nm", "Mz_base_Nm", "power_W", "work_J",
                                 "Rx_clamp_N", "Ry_clamp_N", "Rz_clamp_N", "MRx_clamp_Nm",
-                                "MRy_clamp_Nm", "MRz_clamp_Nm"])
+                                "MRy_clamp_Nm", "MRz_clamp_Nm", "ida_steps"])
         # The clamp holds the stem at rest against the fluid's push and its own weight.
         weight = 290.0 * np.pi / 4 * 0.01**2 * L * G
         half = c[:, 0] > 0.5 * END
@@ -77,6 +77,7 @@ class CoupledCli(unittest.TestCase):
         self.assertLess(np.max(np.abs(c[half, 13:16])), 1e-6)  # upright: no clamp moment
         self.assertAlmostEqual(c[-1, 0], END, delta=1e-9)
         np.testing.assert_allclose(np.cumsum(c[:, 1]), c[:, 0], rtol=1e-9)  # one row a step
+        self.assertTrue(np.all(c[:, 16] >= 1))  # the chain took IDA steps in every advance
         late = c[:, 0] > 0.5 * END
         mean = np.sum(c[late, 1, None] * c[late, 2:5], axis=0) / np.sum(c[late, 1])
         area = cartesian_section(ENVELOPE, DP)
