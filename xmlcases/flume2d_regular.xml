@@ -11,19 +11,21 @@
       z = 0.175 m (mid-depth);
     beach: damping zone from 2.8 m rising as xi^2 to full strength at the far wall, 5.25 m
       (1.07 L), beta = 10 1/s;
-    coefsound 10 (c0 = 18.5 m/s), Verlet, laminar viscosity nu = 1e-6 m^2/s (the flume tests'
-      choice: the artificial viscosity's bed boundary layer damps the wave more).
-  Resolution: dp = 0.025 m (H/dp = 3.6, h/dp = 14; 3.8 k particles, ~90 s for 13 s on one
-  core) generates the wave within 1 % at 0.5 m but loses ~16 % of its height by 1 L; the
-  issue's 5 % at 1 L needs dp ~ 6 mm (H/dp ~ 15, h/dp ~ 58; docs/WAVES.md, wave-height decay).
+    coefsound 10 (c0 = 18.5 m/s), laminar viscosity nu = 1e-6 m^2/s (the artificial viscosity's
+      bed boundary layer damps the wave more);
+    what keeps the wave over the first wavelength (docs/WAVES.md, "What damps the wave"):
+      coefh 1.2 (h = 1.70 dp), mDBC walls and paddle, the symplectic scheme. With coefh 1.0,
+      DBC and Verlet (before 15 Dec 2026) the wave lost 15 % of its height by 1 L.
+  Resolution: dp = 0.025 m (H/dp = 3.6, h/dp = 14; 3.8 k particles, 81 s for 14.45 s on one
+  core): H +2.1 % at 0.5 m, -1.1 % at 2.28 m, u1 at (2.28, 0.175) m -5.1 %, Kr 0.002.
   Change it with e.g. `kelp run flume2d_regular.xml --set fluid.dp=0.0175` (keep the tank's
   lo x at or below -(3 dp + 48 mm); lo, hi and depth must stay multiples of dp).
 -->
 <kelp name="flume2d_regular" description="2D SPH wave flume, reference wave H 0.09 m, T 1.40 s, h 0.35 m">
   <gravity acceleration="0 0 -9.81"/>
   <run mode="dynamic" end_time="13" output_interval="0.1"/>
-  <fluid dimension="2" dp="0.025" h_swl="0.35" coefsound="10" scheme="verlet"
-         viscosity="laminar" nu="1e-6">
+  <fluid dimension="2" dp="0.025" h_swl="0.35" coefsound="10" coefh="1.2" scheme="symplectic"
+         boundary="mdbc" viscosity="laminar" nu="1e-6">
     <domain lo="-0.3 0 -0.125" hi="5.375 0 1.45"/>
     <fluid_box name="water" lo="0 0 0" hi="5.25 0 0.35"/>
     <tank name="flume" lo="-0.175 0 0" hi="5.25 0 0.55" layers="3"/>

@@ -21,8 +21,8 @@
   The stem has 5 segments (2 dp = 0.05 m each, two layers of particles): with 10 (one layer
   each) it folded after two waves and the run stopped at t = 3.4 s; with 5 it sways for the
   whole run (docs/COUPLING.md, "Stem in waves").
-  About 29 000 particles, dt ~ 4e-4 s: the 5.6 s took 21 min on one core (15 Dec 2026), half of
-  it in the stem's IDA after t ~ 4.5 s (the lateral force's 30-50 Hz noise).
+  About 29 000 particles, dt ~ 4e-4 s: the 5.6 s take 11.5 min on one core (686 s, 15 Dec
+  2026; the stem's IDA 9.6 s of it since it restarts at every fluid step).
 -->
 <kelp name="stem_in_waves_short"
       description="Coarse stem in waves in a short 3D SPH flume (paddle to stem 0.75 m, 1-wavelength beach), H 0.09 m, T 1.4 s, h 0.35 m">

@@ -19,11 +19,13 @@
 //   ~ 5), widened by 0.03 T (the two models' wave phases). Measured 15 Dec 2026 (this test,
 //   1334 s on one core, window 2.69-5.6 s): sway period 1.3911 s, u 1.3883 s; sway first
 //   harmonic 59.7 mm against the scaled Morison 60.0 mm (-0.5 %); the tip 0.041 T ahead of u,
-//   in the Morison band -0.091 ... +0.030 T.
+//   in the Morison band -0.091 ... +0.030 T. With the stem's IDA restarted at every advance
+//   (the same case through kelp run, 686 s): periods 1.412 and 1.384 s, sway 61.1 mm, the tip
+//   0.038 T ahead of u.
 // Also: the run completes (no guard, IDA or SPH stop), the tip sways and the flow oscillates at
 // the paddle's period (zero-up-crossing periods within 3 %).
-// Too long for the default suite (~29 000 particles, 5.6 s: ~22 min on one core, half of it
-// the stem's IDA in the last waves): label validation.
+// Too long for the default suite (~29 000 particles, 5.6 s: ~11 min on one core): label
+// validation.
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -52,8 +54,11 @@ constexpr double kPeriodTolerance = 0.03;
 constexpr double kSwayTolerance = 0.2;         // [-] relative, against the scaled Morison sway
 constexpr double kLagMargin = 0.03;            // [T] beyond the Morison band
 constexpr double kCdLow = 1.0, kCdHigh = 3.0;  // [-] the envelope's plausible C_D
-constexpr double kMorisonEnd = 14.0;           // [s] 10 waves; fitted over the last 5
-constexpr double kMorisonFrom = 7.0;           // [s]
+// [-] the envelope's C_D measured in steady flow at this dp (Re ~ 9, test_stem_drag.cpp): the
+// upper end for a stem whose sway the force sets (the stiff one below)
+constexpr double kCdSteadyEnvelope = 4.3;
+constexpr double kMorisonEnd = 14.0;  // [s] 10 waves; fitted over the last 5
+constexpr double kMorisonFrom = 7.0;  // [s]
 
 // Column `col` (0-based) of a CSV with one header line, as (time, value) pairs.
 void read_columns(const std::string& path, int col, std::vector<double>& t,
@@ -138,11 +143,12 @@ struct WavesRun {
   double min_tip_z = 0.0;          // [m] lowest tip over the whole run
   double length = 0.0;             // [m] the stem's
   double wave_ratio = 0.0;         // u1 / Stokes u1 at the gauge
-  MorisonSway low, high;           // the Morison model at C_D = kCdLow, kCdHigh
+  MorisonSway low, high;           // the Morison model at C_D = kCdLow and cd_high
   double expected_sway = 0.0;      // [m] Morison (mean of the two) x wave_ratio
 };
 
-WavesRun run_short_flume(const std::string& tag, const std::vector<std::string>& overrides) {
+WavesRun run_short_flume(const std::string& tag, const std::vector<std::string>& overrides,
+                         double cd_high = kCdHigh) {
   WavesRun w;
   const std::string dir =
       (std::filesystem::temp_directory_path() / ("kelp_test_stem_in_waves" + tag)).string();
@@ -182,7 +188,7 @@ WavesRun run_short_flume(const std::string& tag, const std::vector<std::string>&
   const hydro::StokesWave stokes(paddle.height, w.period, depth);
   w.wave_ratio = std::abs(w.u1) / stokes.u_amplitude(kGaugeZ);
   w.low = morison_sway(spec, paddle.height, w.period, depth, kCdLow);
-  w.high = morison_sway(spec, paddle.height, w.period, depth, kCdHigh);
+  w.high = morison_sway(spec, paddle.height, w.period, depth, cd_high);
   w.expected_sway = 0.5 * (w.low.first_harmonic + w.high.first_harmonic) * w.wave_ratio;
   std::printf(
       "%s window [%.2f, %.2f] s: tip sway %d waves, period %.4f s, first harmonic %.4g m (Morison "
@@ -190,7 +196,7 @@ WavesRun run_short_flume(const std::string& tag, const std::vector<std::string>&
       "%.4f s, first harmonic %.4g m/s (Stokes %.4g); tip lags u by %.4f T (Morison %.4f ... "
       "%.4f T); lowest tip z %.4f m; wall %.0f s\n",
       tag.c_str(), w.t0, w.t1, w.sway.waves, w.sway.period, std::abs(w.sway1), w.low.first_harmonic,
-      w.high.first_harmonic, kCdLow, kCdHigh, w.wave_ratio, w.expected_sway,
+      w.high.first_harmonic, kCdLow, cd_high, w.wave_ratio, w.expected_sway,
       100 * (std::abs(w.sway1) - w.expected_sway) / w.expected_sway, w.flow.waves, w.flow.period,
       std::abs(w.u1), stokes.u_amplitude(kGaugeZ), w.lag / w.period, w.low.lag / w.period,
       w.high.lag / w.period, w.min_tip_z, w.run.wall_seconds);
@@ -237,6 +243,29 @@ TEST(StemInWavesValidation, HeavyStemSwaysStably) {
 }
 TEST(StemInWavesValidation, VerySoftStemSwaysStably) {
   expect_stable_in_waves("_soft", "stem.youngs_modulus=5e4");
+}
+
+// The remedy the crawl diagnosis names first: Kelvin-Voigt joint damping of 1 ms (c = 1 ms x k,
+// the drag test's) damps the stiff stem's segment-scale modes while its first mode (1/omega_1
+// = 3.8 ms) and the wave (1.4 s) are untouched. The damped 1 GPa stem completes (401 s on one
+// core, 4 s of it in its IDA, the fluid's dt at ~4.4e-4 s throughout) and sways 4.6 mm at
+// the wave's first harmonic. Its sway is held by its stiffness, so it scales with the force and
+// depends on C_D, unlike the buoyancy-held stems': asserted within the Morison sways for C_D
+// from 1 to the 4.3 this envelope has in steady flow at this dp (test_stem_drag.cpp), widened
+// by the same 20 %. Measured (15 Dec 2026, 537 s): 4.63 mm; Morison x u1 ratio 3.18 mm (C_D 1),
+// 3.88 mm (C_D 3) and 4.57 mm (C_D 4.3), so the envelope acts like C_D ~ 4 here too; tip
+// 0.161 T ahead of u, in the Morison band for C_D 1-4.3 (0.104-0.207 T ahead).
+TEST(StemInWavesValidation, VeryStiffStemWithJointDampingSwaysStably) {
+  const WavesRun w = run_short_flume("_stiff_damped",
+                                     {"stem.youngs_modulus=1e9", "stem.damping_time=1e-3",
+                                      "run.end_time=" + std::to_string(kExtremeEnd)},
+                                     kCdSteadyEnvelope);
+  ASSERT_EQ(w.run.status, app::RunStatus::Completed) << w.run.diagnosis;
+  EXPECT_GT(w.min_tip_z, kUprightFraction * w.length);
+  const double low = std::min(w.low.first_harmonic, w.high.first_harmonic) * w.wave_ratio;
+  const double high = std::max(w.low.first_harmonic, w.high.first_harmonic) * w.wave_ratio;
+  EXPECT_GE(std::abs(w.sway1), (1.0 - kSwayTolerance) * low);
+  EXPECT_LE(std::abs(w.sway1), (1.0 + kSwayTolerance) * high);
 }
 
 // The very stiff stem (1 GPa) is not stable in these waves: from t ~ 3.4 s the fluid's dt falls

@@ -23,6 +23,7 @@ constexpr Real kHeight = 0.09, kPeriod = 1.4, kDepth = 0.35;
 struct FlumeRunConfig {
   Real dp = 0.0175;
   Real coefsound = 10;
+  Real coefh = 1.0;  // h = coefh sqrt(D) dp
   Real alpha = 0.01;  // artificial viscosity
   sph::BoundaryMethod boundary = sph::BoundaryMethod::Dbc;
   sph::Viscosity viscosity = sph::Viscosity::Artificial;  // Laminar: nu = 1e-6 m^2/s
@@ -65,6 +66,7 @@ FlumeRecord run_flume(const FlumeRunConfig& c) {
   spec.beach = {c.beach_start, c.beach_end, c.beta, 0};
   spec.fluid.dp = c.dp;
   spec.fluid.coefsound = c.coefsound;
+  spec.fluid.coefh = c.coefh;
   spec.fluid.alpha = c.alpha;
   spec.fluid.boundary = c.boundary;
   spec.fluid.viscosity = c.viscosity;

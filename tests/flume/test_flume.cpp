@@ -10,6 +10,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <vector>
 
 #include "flume_run.hpp"
 #include "hydro/wave_analysis.hpp"
@@ -80,9 +81,11 @@ TEST(Flume, Smoke2DRegularWave) {
 }
 
 // CI-size validation (~2 min, label validation): dp = 0.025 m (H/dp = 3.6, h/dp = 14),
-// coefsound 10, Verlet, laminar viscosity (nu = 1e-6 m^2/s: the artificial viscosity acts
-// like nu = alpha h c0 / 8 = 8e-4 m^2/s here, whose bed boundary layer damps the wave;
-// docs/WAVES.md), 2nd-order paddle with a 2-period ramp, 5 waves after the ramp.
+// coefh 1.2 (h = 1.70 dp: with 1.0 the wave lost 15 % of its height over the first
+// wavelength, with 1.2 9 %; docs/WAVES.md), coefsound 10, Verlet, laminar viscosity (nu = 1e-6
+// m^2/s: the artificial viscosity acts like nu = alpha h c0 / 8 = 8e-4 m^2/s here, whose bed
+// boundary layer damps the wave; docs/WAVES.md), 2nd-order paddle with a 2-period ramp, 5 waves
+// after the ramp.
 //  - generation gauge x = 0.5 m (0.22 L): height within 5 %, period within 1 %, crest and
 //    trough within 0.05 H of 2nd-order Stokes;
 //  - stem gauge x = 2.28 m (1 L): period within 1 %;
@@ -95,11 +98,12 @@ TEST(Flume, Smoke2DRegularWave) {
 //  - reflection from the gauges 1.71 / 2.28 m (0.25 L apart): Kr < 0.10;
 //  - mass: no fluid particle lost, total mass unchanged.
 // The stem gauge's height, crest, trough and u against the target wave are printed, not
-// asserted: at this resolution the wave loses ~15 % of its height over the first wavelength
+// asserted: at this resolution the wave loses ~9 % of its height over the first wavelength
 // (docs/WAVES.md, convergence), and u/Stokes scatters by +-2 % with the thread count.
 TEST(Flume, Validation2DReferenceWave) {
   FlumeRunConfig c;
   c.dp = 0.025;
+  c.coefh = 1.2;
   c.viscosity = sph::Viscosity::Laminar;
   c.gauges_x = {0.5, 0.5 + 0.25 * kStokes.wavelength(), 1.71, 2.28};
   c.probes_x = {0.5, 2.28};
@@ -171,6 +175,140 @@ TEST(Flume, Validation2DReferenceWave) {
   EXPECT_LT(split.coefficient(), 0.10);
   EXPECT_EQ(r.fluid_count1, r.fluid_count0);
   EXPECT_DOUBLE_EQ(r.fluid_mass1, r.fluid_mass0);
+}
+
+// The same CI-size flume (dp = 0.025 m, laminar, coefh 1.2) with the settings that keep the wave
+// over the first wavelength (docs/WAVES.md, "What damps the wave"): mDBC walls and paddle and
+// the symplectic scheme. With them the stem gauge (2.28 m = 1 L) is asserted against the target
+// wave, over 5 waves:
+//  - height within 5 % (the band), period within 1 %;
+//  - crest and trough within 0.05 H of 2nd-order Stokes;
+//  - u1 at mid-depth within 10 % of Stokes;
+//  - reflection from 1.71 / 2.28 m: Kr < 0.10; mass exact.
+// Measured (15 Dec 2026, one core, another job running): this test 105 s, H -3.1 %, T -0.29 %,
+// crest / trough 49.3 / -38.0 mm (Stokes 53.2 / -36.8), u1 -7.5 %, Kr 0.008. kelp run of
+// xmlcases/flume2d_regular.xml with the same settings (81 s): H -1.1 % (DBC and Verlet: -9.1 %;
+// coefh 1.0 as well: -16.5 %).
+// The CI-size 2D flume with the settings that keep the wave (xmlcases/flume2d_regular.xml).
+FlumeRunConfig wave_keeping_flume() {
+  FlumeRunConfig c;
+  c.dp = 0.025;
+  c.coefh = 1.2;
+  c.viscosity = sph::Viscosity::Laminar;
+  c.boundary = sph::BoundaryMethod::Mdbc;
+  c.scheme = sph::TimeScheme::Symplectic;
+  return c;
+}
+
+TEST(Flume, Validation2DStemGaugeWithMdbcAndSymplectic) {
+  FlumeRunConfig c = wave_keeping_flume();
+  c.gauges_x = {1.71, 2.28};
+  c.probes_x = {2.28};
+  const int waves = 5;
+  c.t_end = window_start(c, 2.28) + (waves + 1) * kPeriod + 0.05;
+  const auto r = run_flume<2>(c);
+  const double a = 0.5 * kHeight;
+  const double eta2 = kStokes.eta(0, 0) - a;
+  const double crest = a + eta2, trough = -a + eta2;
+  const double u_amp = kStokes.u_amplitude(c.probe_z);
+  const double t0 = window_start(c, 2.28);
+  const Measured m = measure(r, 1, 0, t0, waves);
+  const auto za = hydro::harmonic_fit(r.t, r.eta[0], kStokes.omega(), 3, t0, t0 + waves * kPeriod);
+  const auto zb = hydro::harmonic_fit(r.t, r.eta[1], kStokes.omega(), 3, t0, t0 + waves * kPeriod);
+  const auto split = hydro::goda_suzuki(za[1], c.gauges_x[0], zb[1], c.gauges_x[1], kStokes.k());
+  std::printf(
+      "stem gauge 2.28 m (mDBC, symplectic, coefh 1.2; %zu particles, %.1f s wall): %d waves, "
+      "T %.4f s (%+.2f %%), H %.4f m (%+.1f %%), crest %.4f (Stokes %.4f), trough %.4f (Stokes "
+      "%.4f), u1 %.4f m/s (Stokes %.4f, %+.1f %%), Kr %.3f\n",
+      r.particles, r.wall_s, m.eta.waves, m.eta.period, 100 * (m.eta.period / kPeriod - 1),
+      m.eta.height, 100 * (m.eta.height / kHeight - 1), m.eta.crest, crest, m.eta.trough, trough,
+      m.u1, u_amp, 100 * (m.u1 / u_amp - 1), split.coefficient());
+  EXPECT_GE(m.eta.waves, waves);
+  EXPECT_NEAR(m.eta.height / kHeight, 1.0, 0.05);
+  EXPECT_NEAR(m.eta.period / kPeriod, 1.0, 0.01);
+  EXPECT_NEAR(m.eta.crest, crest, 0.05 * kHeight);
+  EXPECT_NEAR(m.eta.trough, trough, 0.05 * kHeight);
+  EXPECT_NEAR(m.u1 / u_amp, 1.0, 0.10);
+  EXPECT_LT(split.coefficient(), 0.10);
+  EXPECT_EQ(r.fluid_count1, r.fluid_count0);
+  EXPECT_DOUBLE_EQ(r.fluid_mass1, r.fluid_mass0);
+}
+
+// The sign of Madsen's 2nd-order paddle term: the flume above, run with a 1st- and a 2nd-order
+// paddle, 9 gauges every 0.25 m over 0.5-2.5 m (0.88 of the 2.28 m beat length between the bound
+// and the free 2nd harmonic). At each gauge the free part of the 2nd harmonic is Z2 - C Z1^2
+// (C = eta2 / a^2 = 4.05 1/m, the Stokes bound harmonic of the local first harmonic), fitted by
+// F e^{i k2 x} (k2 = 8.26 1/m: the free wave at 2 omega), over 4 periods after the free wave's
+// front (c_g = 0.56 m/s) has passed the last gauge. The X2 term's own wave is F2 - F1. Asserted:
+// it opposes the 1st-order paddle's free wave (phase within twice its standard error of 180
+// deg; sigma_F = rms / sqrt(9) per run, from the fits' residuals over the 9 gauges) and
+// reduces the free wave. Its amplitude against linear theory, Biesel's m1(k2 h) X2 = 1.53 mm, is
+// printed and not asserted: it is 0.72 +- 0.14 of it (2 sigma low), although the same flume
+// radiates 1.01-1.06 of Biesel for a 2 omega motion alone (the transfer test below).
+// Measured (15 Dec 2026, this test, 152 s on one core): F1 3.30 mm, F2 2.21 mm, F2 - F1 1.10 mm
+// +- 0.22 mm (0.72 of theory) at 174 +- 11 deg from F1 (kelp run of the case file with these
+// gauges: 3.13, 1.93, 1.21 mm at -175 deg). The 1st-order
+// paddle's free wave is twice the theory's 1.53 mm; what makes the rest is not known, and it
+// leaves a beat in |Z2| of 6.3-10.2 mm along the flume with the 2nd-order paddle (5.1-11.1 mm
+// with the 1st). Before coefh 1.2, mDBC and the symplectic scheme, F2 - F1 was measured at
+// 126 deg from F1 (docs/WAVES.md).
+TEST(Flume, ValidationSecondOrderPaddleTermOpposesTheFreeHarmonic) {
+  const double k2 = hydro::wave_number(2.0 * kStokes.omega(), kDepth);
+  const double a = 0.5 * kHeight;
+  const double bound = (kStokes.eta(0, 0) - a) / (a * a);  // C [1/m]
+  const double x2 = hydro::madsen_piston_second_order(kHeight, kStokes.k(), kDepth);
+  const double theory = hydro::biesel_piston_transfer(k2 * kDepth) * x2;
+  const double cg2 =
+      0.5 * (1 + 2 * k2 * kDepth / std::sinh(2 * k2 * kDepth)) * 2.0 * kStokes.omega() / k2;
+  std::complex<double> free[2];
+  double sigma[2] = {0, 0};  // standard error of F [m]
+  for (int order = 1; order <= 2; ++order) {
+    FlumeRunConfig c = wave_keeping_flume();
+    c.order = order == 1 ? hydro::WaveOrder::First : hydro::WaveOrder::Second;
+    c.gauges_x.clear();
+    for (int g = 0; g < 9; ++g)
+      c.gauges_x.push_back(0.5 + 0.25 * g);
+    c.probes_x = {2.28};
+    const double t0 = c.ramp_periods * kPeriod + c.gauges_x.back() / cg2;
+    const double t1 = t0 + 4 * kPeriod;
+    c.t_end = t1 + 0.05;
+    const auto r = run_flume<2>(c);
+    // Least squares of the free parts on e^{i k2 x}: F = sum conj(e) f / sum |e|^2.
+    std::complex<double> num = 0;
+    std::vector<std::complex<double>> parts;
+    for (std::size_t g = 0; g < c.gauges_x.size(); ++g) {
+      const auto z = hydro::harmonic_fit(r.t, r.eta[g], kStokes.omega(), 3, t0, t1);
+      const std::complex<double> f = z[2] - bound * z[1] * z[1];
+      parts.push_back(f);
+      num += std::exp(std::complex<double>(0, -k2 * c.gauges_x[g])) * f;
+      std::printf("order %d, x %.2f m: |Z1| %.4f m, |Z2| %.4f m (bound %.4f), |free| %.4f m\n",
+                  order, c.gauges_x[g], std::abs(z[1]), std::abs(z[2]), bound * std::norm(z[1]),
+                  std::abs(f));
+    }
+    const auto n = static_cast<double>(c.gauges_x.size());
+    free[order - 1] = num / n;
+    double square = 0;
+    for (std::size_t g = 0; g < parts.size(); ++g) {
+      const std::complex<double> e(0, k2 * c.gauges_x[g]);
+      square += std::norm(parts[g] - free[order - 1] * std::exp(e));
+    }
+    sigma[order - 1] = std::sqrt(square / n) / std::sqrt(n);
+    std::printf(
+        "order %d: free 2nd harmonic F = %.5f m (%.0f deg, standard error %.5f m), "
+        "%.1f s wall\n",
+        order, std::abs(free[order - 1]), std::arg(free[order - 1]) * 180 / M_PI, sigma[order - 1],
+        r.wall_s);
+  }
+  const std::complex<double> x2_wave = free[1] - free[0];
+  const double sigma_wave = std::hypot(sigma[0], sigma[1]);    // [m]
+  const double angle = std::abs(std::arg(x2_wave / free[0]));  // [rad], in [0, pi]
+  const double sigma_angle = sigma_wave / std::abs(x2_wave);   // [rad]
+  std::printf(
+      "X2 term's wave %.5f +- %.5f m (theory m1(k2h) X2 = %.5f m), %.0f +- %.0f deg "
+      "from the 1st-order paddle's free wave\n",
+      std::abs(x2_wave), sigma_wave, theory, angle * 180 / M_PI, sigma_angle * 180 / M_PI);
+  EXPECT_GT(angle, M_PI - 2 * sigma_angle);
+  EXPECT_LT(std::abs(free[1]), std::abs(free[0]));
 }
 
 // The SPH piston's linear transfer away from the reference wave's kh: a paddle moving as
