@@ -279,6 +279,7 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
     }
     held_time_ = t;
     const mb::ChainState after = chain_->state();
+    const long ida_steps = chain_->stats().steps - steps_before;
     const double dt = t - t0;
     // Work of the held wrenches: F . (r_new - r_old) exactly for a constant force; the torque
     // by the trapezoidal rule on omega.
@@ -317,7 +318,7 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
       rec.work = work;
       rec.base_force = chain_->base_reaction_force();
       rec.base_moment = clamp_moment(chain_->model(), after);
-      rec.ida_steps = chain_->stats().steps - steps_before;
+      rec.ida_steps = ida_steps;
       records_.push_back(rec);
     }
     placed_ = after;
@@ -328,7 +329,7 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
     last_force_sum_ = force_sum_;
     exchange_seconds_ += seconds_since(t_start) - chain_time;
     if (!held) {
-      check_work(t, dt, chain_->stats().steps - steps_before, force_before);
+      check_crawl(t, dt, ida_steps, force_before);
       check_growth(t);
     }
     return;
@@ -339,8 +340,8 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
   exchange_seconds_ += seconds_since(t_start) - chain_time;
 }
 
-void StemDriver::check_work(double t, double dt, long ida_steps,
-                            const Eigen::Vector3d& force_before) {
+void StemDriver::check_crawl(double t, double dt, long ida_steps,
+                             const Eigen::Vector3d& force_before) {
   if (!guard.enabled || guard.max_mean_steps <= 0 || guard.crawl_advances < 1)
     return;
   const auto window = static_cast<std::size_t>(guard.crawl_advances);
@@ -381,7 +382,8 @@ void StemDriver::check_work(double t, double dt, long ida_steps,
        "down: segments rocking in an unstable exchange (a light stem: fast segments, a large "
        "force), or the stiffest modes of a stiff or finely segmented stem excited by the jumps "
        "of the held fluid force. Remedies: Kelvin-Voigt joint damping (<stem damping_time>, "
-       "1 ms held a 1 GPa stem in tests/coupling/test_stem_drag.cpp), fewer and longer segments "
+       "1 ms held a 1 GPa stem in steady flow and in waves, tests/coupling), fewer and longer "
+       "segments "
        "(>= 2 dp), a larger <coupling filter_time> or added_mass, or a finer dp";
   throw CouplingInstabilityError(m.str(), t);
 }

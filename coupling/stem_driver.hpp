@@ -179,7 +179,7 @@ class StemDriver : public sph::BoundaryDriver<3> {
   void set_fluid_averaged_density(sph::ParticleSet<3>& p) const;
   // Feeds the guard the energy after an advance to t; throws CouplingInstabilityError.
   void check_growth(double t);
-  void check_work(double t, double dt, long ida_steps, const Eigen::Vector3d& force_before);
+  void check_crawl(double t, double dt, long ida_steps, const Eigen::Vector3d& force_before);
 
   std::shared_ptr<mb::ChainSystem> chain_;
   StemGeometry geometry_;
