@@ -20,8 +20,8 @@
 //   1334 s on one core, window 2.69-5.6 s): sway period 1.3911 s, u 1.3883 s; sway first
 //   harmonic 59.7 mm against the scaled Morison 60.0 mm (-0.5 %); the tip 0.041 T ahead of u,
 //   in the Morison band -0.091 ... +0.030 T. With the stem's IDA restarted at every advance
-//   (the same case through kelp run, 686 s): periods 1.412 and 1.384 s, sway 61.1 mm, the tip
-//   0.038 T ahead of u.
+//   (this test, 575 s): periods 1.4118 and 1.3839 s, sway 61.1 mm against 59.5 mm (+2.7 %),
+//   the tip 0.038 T ahead of u.
 // Also: the run completes (no guard, IDA or SPH stop), the tip sways and the flow oscillates at
 // the paddle's period (zero-up-crossing periods within 3 %).
 // Too long for the default suite (~29 000 particles, 5.6 s: ~11 min on one core): label
