@@ -31,6 +31,18 @@ struct Figures {
   double steps = 0.0, residuals = 0.0, jacobians = 0.0;  // per advance
 };
 
+// Per-advance figures of `advances` advances between two stats snapshots and wall times.
+Figures per_advance(const kelp::mb::IntegratorStats& before, const kelp::mb::IntegratorStats& after,
+                    std::chrono::steady_clock::time_point t0,
+                    std::chrono::steady_clock::time_point t1, int advances) {
+  Figures f;
+  f.us_per_advance = std::chrono::duration<double, std::micro>(t1 - t0).count() / advances;
+  f.steps = static_cast<double>(after.steps - before.steps) / advances;
+  f.residuals = static_cast<double>(after.residual_evals - before.residual_evals) / advances;
+  f.jacobians = static_cast<double>(after.jacobian_evals - before.jacobian_evals) / advances;
+  return f;
+}
+
 Figures run(int segments, double damping_time, int warmup, int advances,
             const ChainOptions& options) {
   const kelp::mb::ChainModel model = kelp::mb::discretise(reference_rod(segments, damping_time));
@@ -53,14 +65,7 @@ Figures run(int segments, double damping_time, int warmup, int advances,
     chain.set_segment_wrenches(wrenches);  // as the coupling does before every advance
     chain.advance_to((k + 1) * dt);
   }
-  const auto t1 = std::chrono::steady_clock::now();
-  const kelp::mb::IntegratorStats after = chain.stats();
-  Figures f;
-  f.us_per_advance = std::chrono::duration<double, std::micro>(t1 - t0).count() / advances;
-  f.steps = static_cast<double>(after.steps - before.steps) / advances;
-  f.residuals = static_cast<double>(after.residual_evals - before.residual_evals) / advances;
-  f.jacobians = static_cast<double>(after.jacobian_evals - before.jacobian_evals) / advances;
-  return f;
+  return per_advance(before, chain.stats(), t0, std::chrono::steady_clock::now(), advances);
 }
 
 // The coupled stem's advance as the coarse waves case sees it: N = 5, dt = 4.5e-4 s, the
@@ -84,6 +89,7 @@ Figures run_coupled(double noise, bool restart, int advances, const ChainOptions
   std::mt19937 rng(1);
   std::normal_distribution<double> gauss;
   std::vector<Wrench> wrenches(kSegments);
+  const kelp::mb::IntegratorStats before = chain.stats();
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < advances; ++k) {
     const double t = k * kDt;
@@ -93,20 +99,12 @@ Figures run_coupled(double noise, bool restart, int advances, const ChainOptions
                           noise * gauss(rng), 0.0);
       w.torque = Eigen::Vector3d(kLever * noise * gauss(rng), kLever * noise * gauss(rng), 0.0);
     }
-    const double last_step = chain.stats().last_step;
     chain.set_segment_wrenches(wrenches);
     if (restart)
-      chain.restart(std::min(last_step, kDt));
+      chain.restart_for_advance_to((k + 1) * kDt);
     chain.advance_to((k + 1) * kDt);
   }
-  const auto t1 = std::chrono::steady_clock::now();
-  const kelp::mb::IntegratorStats after = chain.stats();
-  Figures f;
-  f.us_per_advance = std::chrono::duration<double, std::micro>(t1 - t0).count() / advances;
-  f.steps = static_cast<double>(after.steps) / advances;
-  f.residuals = static_cast<double>(after.residual_evals) / advances;
-  f.jacobians = static_cast<double>(after.jacobian_evals) / advances;
-  return f;
+  return per_advance(before, chain.stats(), t0, std::chrono::steady_clock::now(), advances);
 }
 
 }  // namespace

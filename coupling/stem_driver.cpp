@@ -269,10 +269,9 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
       // The held wrenches jump here: restart IDA from consistent derivatives for them (first
       // step: its last one, capped at the advance) instead of carrying the BDF history across
       // the jump, which cuts its step to resolve the jump's kink at every advance.
-      const double last_step = chain_->stats().last_step;
       chain_->set_segment_wrenches(wrenches_);
       if (restart_chain_each_advance)
-        chain_->restart(std::min(last_step, t - t0));
+        chain_->restart_for_advance_to(t);
       chain_->advance_to(t);
       chain_time = seconds_since(t_chain);
       chain_seconds_ += chain_time;

@@ -1,6 +1,7 @@
 // ChainSystem: the stem chain, its loads and its IDA integrator behind one interface.
 #include "multibody/chain_system.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -56,6 +57,10 @@ void ChainSystem::restart(double initial_step) {
   const double t = time();
   dae_.consistent_initial_values(t, y.data(), yp.data());
   integrator_.initialize(t, y, yp, initial_step);
+}
+
+void ChainSystem::restart_for_advance_to(double t) {
+  restart(std::min(stats().last_step, t - time()));
 }
 
 void ChainSystem::advance_to(double t) {

@@ -43,6 +43,9 @@ class ChainSystem {
   // `initial_step` [s] (0: the chain's own hint). The coupling restarts at every advance
   // because its held wrenches jump there (docs/COUPLING.md, "The stem's integrator").
   void restart(double initial_step = 0.0);
+  // restart() before an advance to t after the wrenches were set: the first step is IDA's last
+  // one, capped at the advance t - time() (the hint if no step was taken yet).
+  void restart_for_advance_to(double t);
   // Integrates to time t. Throws IntegrationError with a diagnosis when IDA fails.
   void advance_to(double t);
 

@@ -87,7 +87,7 @@ TEST(Interface, RestartAtEveryAdvanceFollowsTheSameTrajectory) {
       restarted.set_segment_wrenches(w);
     }
     kept.advance_to(k * kDt);
-    restarted.restart(std::min(restarted.stats().last_step, kDt));
+    restarted.restart_for_advance_to(k * kDt);
     restarted.advance_to(k * kDt);
   }
   const double diff = (kept.tip() - restarted.tip()).norm();
