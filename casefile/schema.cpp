@@ -404,7 +404,11 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
       "fluid's force on it are written to paddle.csv. Ursell-number and breaking (Miche) "
       "warnings are printed by kelp info and kelp run. With boundary=\"mdbc\" the paddle's "
       "particles within 2h of its face mirror across the face (ghost offsets that move with "
-      "the paddle).";
+      "the paddle), and the tank's bed under the paddle mirrors through the face's lower edge "
+      "(updated as the paddle moves; the fluid would otherwise slip under the paddle). With "
+      "either boundary the bed there carries part of the thrust near the edge: the paddle.csv "
+      "force is that on the paddle's particles alone (at rest 2.3-2.4 % below rho g h^2/2 at "
+      "h/dp = 20; docs/WAVES.md).";
   wm.attrs = {
       with_default(word("type", {"piston"}, "Paddle type."), "piston"),
       with_default(word("wave", {"regular", "jonswap"},

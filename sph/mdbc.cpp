@@ -227,6 +227,26 @@ std::size_t assign_ghost_offsets(ParticleSet<D>& p, const SolidShape<D>& shape, 
   return assign_ghost_offsets(p, shape, dp, 0, p.size(), max_depth);
 }
 
+template <int D>
+std::size_t assign_paddle_wall_ghosts(ParticleSet<D>& p, const PaddleWallGhosts<D>& g,
+                                      Real face_x) {
+  if (!(g.dp > 0))
+    throw std::invalid_argument("assign_paddle_wall_ghosts: dp must be > 0");
+  LatticeBox<D> fluid = g.tank;
+  fluid.lo[0] = std::max(fluid.lo[0], face_x);
+  const SolidShape<D> walls = tank_walls<D>(fluid, g.periodic.data());
+  p.ghost.resize(p.size(), Vec<D>::Zero());
+  const Real fd_step = 1.0e-4 * g.dp;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != ParticleKind::FixedBoundary || p.pos[i][0] > g.band_hi)
+      continue;
+    p.ghost[i] = ghost_offset(walls, p.pos[i], fd_step, g.max_depth);
+    n += p.ghost[i].squaredNorm() > 0 ? 1 : 0;
+  }
+  return n;
+}
+
 namespace {
 
 // The fluid particles in the grid's cell order, compacted (structure of arrays): the fluid
@@ -476,6 +496,8 @@ MdbcCounts update_mdbc_density(ParticleSet<D>& p, const CellGrid<D>& grid,
   template std::size_t assign_ghost_offsets<D>(ParticleSet<D>&, const SolidShape<D>&, Real,        \
                                                std::size_t, std::size_t, Real);                    \
   template std::size_t assign_ghost_offsets<D>(ParticleSet<D>&, const SolidShape<D>&, Real, Real); \
+  template std::size_t assign_paddle_wall_ghosts<D>(ParticleSet<D>&, const PaddleWallGhosts<D>&,   \
+                                                    Real);                                         \
   template GhostInterpolation<D> interpolate_at<D>(const Vec<D>&, const ParticleSet<D>&,           \
                                                    const CellGrid<D>&, const FluidModel<D>&);      \
   template MdbcCounts update_mdbc_density<D>(ParticleSet<D>&, const CellGrid<D>&,                  \

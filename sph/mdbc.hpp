@@ -3,6 +3,7 @@
 // density pass that replaces the DBC continuity update of boundary particles.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <limits>
@@ -80,6 +81,30 @@ std::size_t assign_ghost_offsets(ParticleSet<D>& p, const SolidShape<D>& shape, 
 template <int D>
 std::size_t assign_ghost_offsets(ParticleSet<D>& p, const SolidShape<D>& shape, Real dp,
                                  Real max_depth = std::numeric_limits<Real>::infinity());
+
+// mDBC beside a translating piston paddle (the wavemaker). The fixed wall particles the paddle
+// slides over take their ghost nodes from the fluid region as it is at the paddle's current
+// position: the tank's inner box cut at the face, x > face. Those under or behind the face then
+// mirror through the face's lower edge into the fluid. Mirrored across the bed alone (the static
+// walls), their ghost nodes lie inside the paddle, where there is no fluid: they get rho0, zero
+// pressure, and the fluid of the bottom row slips under the paddle's lower edge (measured in the
+// 3D flume: one row of 12 particles behind the paddle by t = 0.18 s, the run stopped at 1.88 s).
+template <int D>
+struct PaddleWallGhosts {
+  LatticeBox<D> tank;              // inner (fluid) box of the tank the paddle stands in
+  std::array<bool, D> periodic{};  // side axes without walls
+  Real face_x = 0;                 // [m] x of the paddle face at rest
+  // [m] the fixed particles with x <= band_hi follow the face: band_hi at or beyond the face's
+  // largest x (in front of it the cut changes no ghost node).
+  Real band_hi = 0;
+  Real max_depth = std::numeric_limits<Real>::infinity();  // [m] as assign_ghost_offsets
+  Real dp = 0;                                             // [m]
+};
+
+// Sets the ghost offsets of the fixed boundary particles with x <= g.band_hi for the paddle face
+// at `face_x` [m]. Returns the number of them given a non-zero offset.
+template <int D>
+std::size_t assign_paddle_wall_ghosts(ParticleSet<D>& p, const PaddleWallGhosts<D>& g, Real face_x);
 
 // What the density pass did (numbers of boundary particles).
 struct MdbcCounts {

@@ -84,6 +84,7 @@ class Builder {
   void carve_cylinders();
   void set_densities(const FluidModel<D>& model);
   void assign_mdbc_ghosts(Real h);
+  void follow_paddle_with_wall_ghosts(Real h);
   void add_paddle(const WavemakerSceneSpec& w);
   void make_waves(const WavemakerSceneSpec& w, Real g, Real h);
   void add_damping_zones();
@@ -604,6 +605,8 @@ Scene<D> Builder<D>::build() {
     assign_mdbc_ghosts(model.h);
   if (spec_.wavemaker)
     make_waves(*spec_.wavemaker, model.opt.gravity.norm(), model.h);
+  if (spec_.wavemaker && spec_.boundary == BoundaryMethod::Mdbc)
+    follow_paddle_with_wall_ghosts(model.h);
   add_damping_zones();
 
   for (const GaugeSceneSpec& g : spec_.gauges) {
@@ -708,6 +711,26 @@ void Builder<D>::assign_mdbc_ghosts(Real h) {
     behind_face.hi[0] = spec_.wavemaker->x;
     assign_ghost_offsets(p, solid_box<D>(behind_face), dp, paddle_first, paddle_last, 2 * h);
   }
+}
+
+// mDBC under the paddle: the tank's walls it slides over mirror through the face's lower edge
+// (sph/mdbc.hpp, PaddleWallGhosts), over the face's whole range of travel (its design stroke
+// plus the room active absorption may use). Deeper than 2h they never see fluid.
+template <int D>
+void Builder<D>::follow_paddle_with_wall_ghosts(Real h) {
+  const WavemakerSceneSpec& w = *spec_.wavemaker;
+  PaddleWallGhosts<D> g;
+  g.tank = {to_solver<D>(paddle_tank_->lo), to_solver<D>(paddle_tank_->hi)};
+  g.periodic[0] = scene_.domain.periodic[0];
+  if constexpr (D == 3)
+    g.periodic[1] = scene_.domain.periodic[1];
+  g.face_x = w.x;
+  const Real absorption_room = scene_.absorption ? scene_.absorption->max_correction : Real(0);
+  g.band_hi = w.x + scene_.paddle_max_excursion + absorption_room + spec_.dp;
+  g.max_depth = 2 * h;
+  g.dp = spec_.dp;
+  assign_paddle_wall_ghosts(scene_.particles, g, g.face_x);
+  scene_.paddle_wall_ghosts = g;
 }
 
 }  // namespace

@@ -180,6 +180,9 @@ struct Scene {
   double paddle_record_interval = 0.01;           // [s]
   double paddle_max_excursion = 0.0;              // [m] largest |X(t)|
   std::optional<ActiveAbsorption<D>> absorption;  // <wavemaker absorption="active">
+  // boundary="mdbc" with a <wavemaker>: the walls under the paddle follow its face
+  // (PistonWavemakerDriver::follow_wall_ghosts); the scene's offsets are those at rest.
+  std::optional<PaddleWallGhosts<D>> paddle_wall_ghosts;
   std::vector<std::string> wave_warnings;
   std::vector<DampingZoneSpec> damping_zones;
 };

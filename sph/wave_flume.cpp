@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -69,6 +70,7 @@ WaveFlume<D> make_wave_flume(const WaveFlumeSpec<D>& spec,
   if (D == 3)
     periodic[1] = true;
   add_tank<D>(p, {tlo, thi}, dp, opt.rho0, spec.layers, periodic);
+  std::optional<PaddleWallGhosts<D>> wall_ghosts;
   if (opt.boundary == BoundaryMethod::Mdbc) {
     // Ghost nodes mirror across the paddle's front face (the paddle as a solid reaching
     // through the bed and back to -infinity: no mirror across its back or bottom) and across
@@ -80,6 +82,17 @@ WaveFlume<D> make_wave_flume(const WaveFlumeSpec<D>& spec,
     assign_ghost_offsets<D>(p, solid_box<D>({slo, shi}), dp, paddle_first, tank_first, depth_max);
     assign_ghost_offsets<D>(p, tank_walls<D>({tlo, thi}, periodic), dp, tank_first, p.size(),
                             depth_max);
+    // The bed under the paddle mirrors through the face's lower edge (PaddleWallGhosts).
+    PaddleWallGhosts<D> g;
+    g.tank = {tlo, thi};
+    for (int a = 0; a < D; ++a)
+      g.periodic[a] = periodic[a];
+    g.face_x = 0;
+    g.band_hi = max_excursion + dp;
+    g.max_depth = depth_max;
+    g.dp = dp;
+    assign_paddle_wall_ghosts<D>(p, g, 0);
+    wall_ghosts = g;
   }
 
   const FluidModel<D> m = make_fluid_model(opt);
@@ -113,6 +126,8 @@ WaveFlume<D> make_wave_flume(const WaveFlumeSpec<D>& spec,
   f.sim = std::make_unique<Simulation<D>>(std::move(p), opt, dom);
   f.paddle = std::make_shared<PistonWavemakerDriver<D>>(spec.paddle_group, std::move(motion),
                                                         spec.record_interval);
+  if (wall_ghosts)
+    f.paddle->follow_wall_ghosts(*wall_ghosts);
   f.sim->add_driver(f.paddle);
   f.beach = std::make_shared<DampingZone<D>>(spec.beach);
   f.sim->add_modifier(f.beach);

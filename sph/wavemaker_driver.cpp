@@ -101,6 +101,8 @@ void PistonWavemakerDriver<D>::move_to(Real t, const Rates<D>& latest, ParticleS
     p.vel[i] = Vec<D>::Zero();
     p.vel[i][0] = v;
   }
+  if (wall_ghosts_)
+    assign_paddle_wall_ghosts(p, *wall_ghosts_, wall_ghosts_->face_x + x);
   if (sample) {
     PaddleSample<D> s;
     s.t = t;

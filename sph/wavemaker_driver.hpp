@@ -12,6 +12,7 @@
 
 #include "hydro/wavemaker.hpp"
 #include "sph/gauges.hpp"
+#include "sph/mdbc.hpp"
 #include "sph/simulation.hpp"
 
 namespace kelp::sph {
@@ -69,6 +70,11 @@ class PistonWavemakerDriver : public BoundaryDriver<D> {
                          const Domain<D>& domain);
   bool absorbing() const { return absorption_.has_value(); }
 
+  // mDBC: at every move_to the fixed wall particles the paddle slides over take their ghost
+  // offsets from the fluid region cut at the face's new position (sph/mdbc.hpp,
+  // PaddleWallGhosts; the scene builders set those of the face at rest).
+  void follow_wall_ghosts(const PaddleWallGhosts<D>& g) { wall_ghosts_ = g; }
+
   // Throws SphError when the absorption gauge finds no water or |X_c| exceeds max_correction.
   void move_to(Real t, const Rates<D>& latest, ParticleSet<D>& p) override;
 
@@ -88,6 +94,7 @@ class PistonWavemakerDriver : public BoundaryDriver<D> {
   bool first_call_ = true;
   std::vector<PaddleSample<D>> record_;
   std::optional<ActiveAbsorption<D>> absorption_;
+  std::optional<PaddleWallGhosts<D>> wall_ghosts_;
   std::optional<GaugeSampler<D>> gauge_;
   Real sqrt_g_over_h_ = 0;  // [1/s]
   Real correction_ = 0;     // X_c [m]

@@ -441,6 +441,8 @@ RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) 
         scene.paddle_group, scene.paddle_motion, scene.paddle_record_interval);
     if (scene.absorption)
       paddle->enable_absorption(*scene.absorption, sim.model(), sim.domain());
+    if (scene.paddle_wall_ghosts)
+      paddle->follow_wall_ghosts(*scene.paddle_wall_ghosts);
     sim.add_driver(paddle);
   }
   for (const sph::DampingZoneSpec& z : scene.damping_zones)

@@ -192,7 +192,7 @@ TEST(CasefileWavemaker, DampingZoneOutsideTheTankIsRefused) {
 
 // boundary="mdbc" with a <wavemaker>: the paddle's ghost offsets equal make_wave_flume's (its
 // particles mirror across the front face only, those within 2h of it), and the tank's walls
-// keep theirs (mirrored across the inner faces).
+// keep theirs (mirrored across the inner faces, and through the paddle's lower edge under it).
 TEST(CasefileWavemaker, MdbcFlumeGivesThePaddleTheProgrammaticGhosts) {
   const kc::CaseSpec spec = kc::parse_case_string(
       with(R"(coefsound="10")", R"(coefsound="10" boundary="mdbc")"), "flume.xml");
@@ -232,19 +232,30 @@ TEST(CasefileWavemaker, MdbcFlumeGivesThePaddleTheProgrammaticGhosts) {
     EXPECT_NEAR(a[i][2], -2 * a[i][0] * 0.0125, 1e-12);
     EXPECT_EQ(a[i][3], 0.0);
   }
-  // The tank's side walls mirror horizontally, its bed vertically (x inside the tank).
+  // The tank's side walls mirror horizontally, its bed vertically in front of the paddle and
+  // through the face's lower edge (0, 0) under it, where it is within 2h of the edge
+  // (sph/mdbc.hpp, PaddleWallGhosts).
   const ks::ParticleSet<2>& p = scene.particles;
+  const double two_h = 2 * std::sqrt(2.0) * 0.025;  // coefh 1
+  int under_paddle = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] != ks::ParticleKind::FixedBoundary)
       continue;
     const double x = p.pos[i][0], z = p.pos[i][1];
-    if (z < 0 && x > -0.175 && x < 1.5) {
+    if (z < 0 && x > 0 && x < 1.5) {
       EXPECT_NEAR(p.ghost[i][1], -2 * z, 1e-12);
+      EXPECT_EQ(p.ghost[i][0], 0.0);
+    }
+    if (z < 0 && x < 0 && std::hypot(x, z) <= two_h) {
+      EXPECT_NEAR(p.ghost[i][0], -2 * x, 1e-12);
+      EXPECT_NEAR(p.ghost[i][1], -2 * z, 1e-12);
+      ++under_paddle;
     }
     if (z > 0 && x > 1.5) {
       EXPECT_NEAR(p.ghost[i][0], -2 * (x - 1.5), 1e-12);
     }
   }
+  EXPECT_GT(under_paddle, 3);
 }
 
 // The narrow 3D flume (periodic in y) with mDBC: the paddle's particles mirror along +x only,

@@ -88,14 +88,28 @@ TEST(FlumeMdbcXml, PaddleGhostsMirrorAcrossTheFrontFace) {
   }
   EXPECT_EQ(paddle, 3 * 25);    // 3 layers x (0.25 m / dp)
   EXPECT_EQ(mirrored, paddle);  // depths 0.5, 1.5, 2.5 dp < 2h = 2.83 dp
-  // The tank's bed keeps mirroring upwards, also under the paddle.
+  // The tank's bed mirrors upwards in front of the face, and through the face's lower edge
+  // (0, 0) under the paddle (PaddleWallGhosts), where the deeper ones get none.
+  int front = 0, edge = 0, deep = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.kind[i] == ParticleKind::FixedBoundary && p.pos[i][1] < 0 && p.pos[i][0] > -0.04 &&
-        p.pos[i][0] < 0.29) {
+    if (p.kind[i] != ParticleKind::FixedBoundary || !(p.pos[i][1] < 0) || p.pos[i][0] > 0.29)
+      continue;
+    if (p.pos[i][0] > 0) {
       EXPECT_NEAR(p.ghost[i][1], -2 * p.pos[i][1], 1e-12);
       EXPECT_NEAR(p.ghost[i][0], 0.0, 1e-12);
+      ++front;
+    } else if (p.pos[i].norm() <= 2 * h) {
+      EXPECT_NEAR(p.ghost[i][0], -2 * p.pos[i][0], 1e-12);
+      EXPECT_NEAR(p.ghost[i][1], -2 * p.pos[i][1], 1e-12);
+      ++edge;
+    } else {
+      EXPECT_EQ(p.ghost[i], Vec<2>::Zero());
+      ++deep;
     }
   }
+  EXPECT_EQ(front, 3 * 29);  // 3 layers under 0.29 m of bed
+  EXPECT_GT(edge, 3);
+  EXPECT_GT(deep, 0);
 }
 
 // The offsets ride along with the translating paddle: at every time the ghost node x + offset
@@ -107,16 +121,26 @@ TEST(FlumeMdbcXml, GhostNodesFollowTheMovingPaddle) {
   Simulation<2> sim(std::move(scene.particles), scene.options, scene.domain);
   auto paddle = std::make_shared<PistonWavemakerDriver<2>>(scene.paddle_group, scene.paddle_motion,
                                                            scene.paddle_record_interval);
+  ASSERT_TRUE(scene.paddle_wall_ghosts);
+  paddle->follow_wall_ghosts(*scene.paddle_wall_ghosts);
   sim.add_driver(paddle);
+  const Real h = std::sqrt(2.0) * 0.01;
   for (const Real t : {0.1, 0.2, 0.3}) {
     sim.advance_to(t);
     const Real face = scene.paddle_motion->displacement(t);
     const ParticleSet<2>& p = sim.particles();
-    Real worst = 0, fluid_min = 1e9;
-    int checked = 0;
+    Real worst = 0, fluid_min = 1e9, bed_worst = 0;
+    int checked = 0, bed = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.kind[i] == ParticleKind::Fluid)
         fluid_min = std::min(fluid_min, p.pos[i][0]);
+      // The bed behind the face, within 2h of its lower edge (face, 0): mirrored through it.
+      const Vec<2> edge(face, 0.0);
+      if (p.kind[i] == ParticleKind::FixedBoundary && p.pos[i][0] < face && p.pos[i][1] < 0 &&
+          (p.pos[i] - edge).norm() <= 2 * h) {
+        bed_worst = std::max(bed_worst, (p.pos[i] + p.ghost[i] - (2 * edge - p.pos[i])).norm());
+        ++bed;
+      }
       if (p.kind[i] != ParticleKind::MovingBoundary)
         continue;
       const Vec<2> node = p.pos[i] + p.ghost[i];
@@ -130,6 +154,8 @@ TEST(FlumeMdbcXml, GhostNodesFollowTheMovingPaddle) {
         t, face, worst, fluid_min);
     EXPECT_EQ(checked, 3 * 15);
     EXPECT_LT(worst, 1e-12);
+    EXPECT_GT(bed, 3);
+    EXPECT_LT(bed_worst, 1e-12);
     EXPECT_GT(std::abs(face), 1e-4);  // the paddle has moved (ramp of one period)
     EXPECT_GT(fluid_min, face);       // no fluid behind the face
   }
@@ -140,10 +166,21 @@ TEST(FlumeMdbcXml, GhostNodesFollowTheMovingPaddle) {
 struct RestThrust {
   Real force = 0;               // [N/m]
   Real front_pressure_err = 0;  // mean (p - rho0 g (h - z)) / (rho0 g h) over the wet front layer
+  Real bed_force = 0;           // [N/m] x force on the bed under the paddle (21 instants' mean)
 };
 
 RestThrust paddle_at_rest(const std::string& boundary) {
   Scene<2> scene = scene_of(still_flume_xml(boundary));
+  // The bed under the paddle (x < 0) as a motionless moving boundary of its own group, so that
+  // the solver sums the fluid's force on it (it does for moving boundaries only).
+  constexpr int kBedUnderPaddle = 7;
+  for (std::size_t i = 0; i < scene.particles.size(); ++i) {
+    if (scene.particles.kind[i] == ParticleKind::FixedBoundary && scene.particles.pos[i][0] < 0 &&
+        scene.particles.pos[i][1] < 0) {
+      scene.particles.kind[i] = ParticleKind::MovingBoundary;
+      scene.particles.group[i] = kBedUnderPaddle;
+    }
+  }
   Simulation<2> sim(std::move(scene.particles), scene.options, scene.domain);
   auto paddle = std::make_shared<PistonWavemakerDriver<2>>(scene.paddle_group,
                                                            std::make_shared<Still>(), 0.0);
@@ -159,8 +196,10 @@ RestThrust paddle_at_rest(const std::string& boundary) {
     const ParticleSet<2>& p = sim.particles();
     const std::vector<Real>& pressure = sim.pressures();
     for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.kind[i] == ParticleKind::MovingBoundary && p.pos[i][0] > -dp &&
-          p.pos[i][1] < depth - 2 * dp) {
+      if (p.kind[i] == ParticleKind::MovingBoundary && p.group[i] == kBedUnderPaddle)
+        r.bed_force += p.mass[i] * sim.rates().acc[i][0] / 21;
+      if (p.kind[i] == ParticleKind::MovingBoundary && p.group[i] != kBedUnderPaddle &&
+          p.pos[i][0] > -dp && p.pos[i][1] < depth - 2 * dp) {
         r.front_pressure_err +=
             (pressure[i] - kRho0 * kG * (depth - p.pos[i][1])) / (kRho0 * kG * depth);
         ++wet;
@@ -180,30 +219,41 @@ RestThrust paddle_at_rest(const std::string& boundary) {
   return r;
 }
 
-// A paddle at rest carries the hydrostatic thrust rho0 g h^2 / 2 = 196.2 N/m (pointing away
-// from the water, -x). With DBC the wall's effective face lies up to dp/2 off the lattice face
-// and (1 +- dp/(2h))^2 brackets the thrust to +-5 % at h/dp = 20 (measured -2.4 %). With mDBC
-// the boundary particles take the fluid's density extrapolated from their mirror images across
-// the face, so the wall acts at the face itself (measured -0.3 %). What remains is the tank's
+// The solid behind a paddle at rest carries the hydrostatic thrust rho0 g h^2 / 2 = 196.2 N/m
+// (pointing away from the water, -x): by the x-momentum balance of the still water, the walls
+// behind the face plane push it with that force. Those walls are the paddle and the bed under
+// it: the bed particles behind the face lie within 2h of the fluid in the corner, and their
+// pair forces on it have an x component. With either method they carry 2.5 % of the thrust
+// (measured -4.97 N/m with both: DBC gives them the corner's density by continuity, mDBC by
+// mirroring them through the face's lower edge, sph/mdbc.hpp PaddleWallGhosts). Asserted:
+// paddle + bed within 2 % (measured +0.3 % mDBC, +0.1 % DBC). What remains is the tank's
 // acoustic ringing (+-1 % instantaneously, period 2 x 0.35 m / c0 = 0.05 s: averaged over
 // 0.2 s = 4 periods it leaves < 0.1 %) and the lattice start's mean over-pressure of ~1 % that
-// the pressure gauges see in the still tank (docs/SPH.md, Output and gauges): band 2 %, which
-// the DBC figure lies outside. The front layer's own pressure is printed, not asserted (it is
-// 1-2 % of rho0 g h above hydrostatics with either method; the thrust is what the wall
-// exerts on the fluid).
+// the pressure gauges see in the still tank (docs/SPH.md, Output and gauges). The paddle alone
+// (its paddle.csv force) within 5 %: measured -2.25 % mDBC, -2.42 % DBC. (Before the corner
+// mirror, mDBC's bed under the paddle had no pressure, the paddle alone read -0.3 %, and the
+// fluid of the corner slipped under the paddle in 3D.) The front layer's own pressure is printed,
+// not asserted (it is 1-2 % of rho0 g h above hydrostatics with either method).
 TEST(FlumeMdbcXml, PaddleAtRestCarriesHydrostaticThrust) {
   const Real thrust = kRho0 * kG * 0.2 * 0.2 / 2;
   const RestThrust mdbc = paddle_at_rest("mdbc");
   const RestThrust dbc = paddle_at_rest("dbc");
   std::printf(
-      "paddle at rest, hydrostatic %.2f N/m: mDBC %.2f N/m (%+.2f %%), DBC %.2f N/m "
+      "paddle at rest, hydrostatic -%.2f N/m: mDBC %.2f N/m (%+.2f %%), DBC %.2f N/m "
       "(%+.2f %%); front-layer pressure - hydrostatic: mDBC %+.2f %%, DBC %+.2f %% of "
       "rho0 g h\n",
-      -thrust, mdbc.force, 100 * (mdbc.force / -thrust - 1), dbc.force,
+      thrust, mdbc.force, 100 * (mdbc.force / -thrust - 1), dbc.force,
       100 * (dbc.force / -thrust - 1), 100 * mdbc.front_pressure_err, 100 * dbc.front_pressure_err);
-  EXPECT_NEAR(mdbc.force / -thrust, 1.0, 0.02);
+  const Real mdbc_total = mdbc.force + mdbc.bed_force, dbc_total = dbc.force + dbc.bed_force;
+  std::printf(
+      "bed under the paddle: mDBC %.2f N/m, DBC %.2f N/m; paddle + bed: mDBC %+.2f %%, "
+      "DBC %+.2f %%\n",
+      mdbc.bed_force, dbc.bed_force, 100 * (mdbc_total / -thrust - 1),
+      100 * (dbc_total / -thrust - 1));
+  EXPECT_NEAR(mdbc_total / -thrust, 1.0, 0.02);
+  EXPECT_NEAR(dbc_total / -thrust, 1.0, 0.02);
+  EXPECT_NEAR(mdbc.force / -thrust, 1.0, 0.05);
   EXPECT_NEAR(dbc.force / -thrust, 1.0, 0.05);
-  EXPECT_LT(std::abs(mdbc.force / -thrust - 1), std::abs(dbc.force / -thrust - 1));
 }
 
 }  // namespace

@@ -1,8 +1,11 @@
 // Flume building blocks without waves: the damping-zone profile and decay, the piston driver
-// (follows its motion, records it, measures the hydrostatic force on a paddle at rest).
+// (follows its motion, records it, measures the hydrostatic force on a paddle at rest), the
+// narrow 3D flume with DBC and with mDBC.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "sph/damping_zone.hpp"
@@ -136,18 +139,28 @@ TEST(FlumeUnits, PaddleFollowsRegularMotionAndRecordsIt) {
 
 // The narrow 3D flume: periodic along y (no side walls), the paddle spans the width and moves
 // the fluid; every particle stays in the periodic strip and none is lost.
-TEST(FlumeUnits, Narrow3DFlumeIsPeriodicAndRuns) {
-  auto motion =
-      std::make_shared<hydro::RegularPistonWavemaker>(0.02, 0.5, 0.1, hydro::WaveOrder::First, 1.0);
+// The narrow 3D flume of these tests: h 0.1 m, 0.3 m long, 0.12 m = 12 dp wide (>= 3 * 2h =
+// 0.104 m), beach 0.15-0.3 m; its paddle makes H 0.02 m, T 0.5 s (1st order, ramp 1 period).
+WaveFlumeSpec<3> narrow_3d_flume() {
   WaveFlumeSpec<3> spec;
   spec.depth = 0.1;
   spec.length = 0.3;
-  spec.width = 0.12;  // 12 dp >= 3 * 2h = 0.104 m
+  spec.width = 0.12;
   spec.freeboard = 0.03;
   spec.fluid.dp = 0.01;
   spec.fluid.coefsound = 10;
-  spec.fluid.scheme = TimeScheme::Verlet;
   spec.beach = {0.15, 0.3, 10.0, 0};
+  return spec;
+}
+std::shared_ptr<hydro::RegularPistonWavemaker> narrow_3d_flume_motion() {
+  return std::make_shared<hydro::RegularPistonWavemaker>(0.02, 0.5, 0.1, hydro::WaveOrder::First,
+                                                         1.0);
+}
+
+TEST(FlumeUnits, Narrow3DFlumeIsPeriodicAndRuns) {
+  auto motion = narrow_3d_flume_motion();
+  WaveFlumeSpec<3> spec = narrow_3d_flume();
+  spec.fluid.scheme = TimeScheme::Verlet;
   auto flume = make_wave_flume<3>(spec, motion, motion->max_excursion());
   const auto& p0 = flume.sim->particles();
   for (std::size_t i = 0; i < p0.size(); ++i) {
@@ -170,6 +183,55 @@ TEST(FlumeUnits, Narrow3DFlumeIsPeriodicAndRuns) {
   EXPECT_GT(motion->velocity(0.1), 0.0);
   EXPECT_GT(fluid_u, 0.5 * motion->velocity(0.1));  // the paddle pushes the water
   EXPECT_EQ(q.count(ParticleKind::Fluid), flume.fluid_count);
+}
+
+// mDBC in the narrow 3D flume: the bed under the paddle mirrors through the face's lower edge
+// (PaddleWallGhosts), so its particles carry the corner's pressure and the bottom row of fluid
+// stays in front of the paddle. With the bed mirrored across its top alone their ghost nodes lay
+// inside the paddle (no fluid: rho0, zero pressure) and the corner row slipped under the paddle's
+// lower edge into the bed (the case file's 3D flume: 12 particles by t = 0.18 s; this flume:
+// 2 mm behind the face and 1.3 mm into the bed by t = 0.2 s).
+TEST(FlumeUnits, Narrow3DFlumeWithMdbcKeepsTheFluidInFrontOfThePaddle) {
+  auto motion = narrow_3d_flume_motion();
+  WaveFlumeSpec<3> spec = narrow_3d_flume();
+  spec.fluid.scheme = TimeScheme::Symplectic;
+  spec.fluid.boundary = BoundaryMethod::Mdbc;
+  auto flume = make_wave_flume<3>(spec, motion, motion->max_excursion());
+  // At rest: the bed just behind the face mirrors through the edge (x = 0, z = 0) into the fluid.
+  {
+    const auto& p = flume.sim->particles();
+    int checked = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.kind[i] != ParticleKind::FixedBoundary || p.pos[i][0] > 0 || p.pos[i][0] < -0.02 ||
+          p.pos[i][2] > 0 || p.pos[i][2] < -0.02)
+        continue;
+      const Vec<3> node = p.pos[i] + p.ghost[i];
+      EXPECT_NEAR(node[0], -p.pos[i][0], 1e-12);
+      EXPECT_NEAR(node[2], -p.pos[i][2], 1e-12);
+      EXPECT_NEAR(node[1], p.pos[i][1], 1e-12);
+      ++checked;
+    }
+    EXPECT_EQ(checked, 2 * 2 * 12);
+  }
+  for (const Real t : {0.1, 0.2}) {
+    flume.sim->advance_to(t);
+    const Real face = motion->displacement(t);
+    const auto& q = flume.sim->particles();
+    int behind = 0, below = 0;
+    Real x_min = 1e9, z_min = 1e9;
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      if (!is_fluid(q.kind[i]))
+        continue;
+      behind += q.pos[i][0] < face ? 1 : 0;
+      below += q.pos[i][2] < 0 ? 1 : 0;
+      x_min = std::min(x_min, q.pos[i][0] - face);
+      z_min = std::min(z_min, q.pos[i][2]);
+    }
+    std::printf("t = %.1f s: face at %+.5f m, fluid from %+.5f m in front of it, lowest z %.5f m\n",
+                t, face, x_min, z_min);
+    EXPECT_EQ(behind, 0) << "fluid particles behind the paddle face at t = " << t << " s";
+    EXPECT_EQ(below, 0) << "fluid particles below the bed at t = " << t << " s";
+  }
 }
 
 }  // namespace
