@@ -29,6 +29,7 @@ RodSpec reference_rod(int segments, double damping_time) {
 struct Figures {
   double us_per_advance = 0.0;
   double steps = 0.0, residuals = 0.0, jacobians = 0.0;  // per advance
+  double reuses = 0.0;  // restarts' first Newton matrices served by the kept factors, per advance
 };
 
 // Per-advance figures of `advances` advances between two stats snapshots and wall times.
@@ -40,6 +41,7 @@ Figures per_advance(const kelp::mb::IntegratorStats& before, const kelp::mb::Int
   f.steps = static_cast<double>(after.steps - before.steps) / advances;
   f.residuals = static_cast<double>(after.residual_evals - before.residual_evals) / advances;
   f.jacobians = static_cast<double>(after.jacobian_evals - before.jacobian_evals) / advances;
+  f.reuses = static_cast<double>(after.jacobian_reuses - before.jacobian_reuses) / advances;
   return f;
 }
 
@@ -141,14 +143,15 @@ int main(int argc, char** argv) {
       "\ncoupled stem (N = 5, dt = 4.5e-4 s, added mass in the density), wrenches jumping at "
       "every advance, %d advances, rtol %.0e, atol_position %.0e m\n",
       advances, coupled.integrator.rtol, coupled.atol_position);
-  std::printf("%9s %9s %14s %12s %12s %12s %12s\n", "noise [N]", "BDF", "us/advance", "steps/adv",
-              "res/adv", "jac/adv", "restart gain");
+  std::printf("%9s %9s %14s %12s %12s %12s %12s %12s\n", "noise [N]", "BDF", "us/advance",
+              "steps/adv", "res/adv", "jac/adv", "reuse/adv", "restart gain");
   for (double noise : {0.0, 0.005, 0.05}) {
     const Figures kept = run_coupled(noise, false, advances, coupled);
     const Figures restarted = run_coupled(noise, true, advances, coupled);
     for (const Figures* f : {&kept, &restarted}) {
-      std::printf("%9.3g %9s %14.1f %12.2f %12.1f %12.3f", noise, f == &kept ? "kept" : "restarted",
-                  f->us_per_advance, f->steps, f->residuals, f->jacobians);
+      std::printf("%9.3g %9s %14.1f %12.2f %12.1f %12.3f %12.3f", noise,
+                  f == &kept ? "kept" : "restarted", f->us_per_advance, f->steps, f->residuals,
+                  f->jacobians, f->reuses);
       if (f == &restarted)
         std::printf(" %12.2f", kept.us_per_advance / restarted.us_per_advance);
       std::printf("\n");

@@ -5,7 +5,8 @@
 //                      [segments=10] [corrector_only|each_stage] [rtol=1e-4]
 //                      [damping_time=0]
 // Environment: KELP_BENCH_ADDED_MASS, KELP_BENCH_FILTER, KELP_BENCH_TIP_SPEED, KELP_BENCH_RHO_S,
-// KELP_BENCH_E (stem overrides), KELP_BENCH_KEEP_BDF=1 (no IDA restart per advance).
+// KELP_BENCH_E (stem overrides), KELP_BENCH_KEEP_BDF=1 (no IDA restart per advance),
+// KELP_BENCH_NO_REUSE=1 (a new Newton matrix at every restart, IntegratorOptions).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
   coupling::StemTankSpec spec = coupling::reference_stem_tank(dp, segments);
   spec.width = width;
   spec.chain.integrator.rtol = rtol;
+  if (const char* no_reuse = std::getenv("KELP_BENCH_NO_REUSE"))
+    spec.chain.integrator.reuse_newton_matrix = std::atoi(no_reuse) == 0;
   spec.rod.damping_time = damping_time;
   if (const char* ca = std::getenv("KELP_BENCH_ADDED_MASS"))
     spec.added_mass_coefficient = std::atof(ca);
@@ -106,10 +109,10 @@ int main(int argc, char** argv) {
   const mb::IntegratorStats st = tank.chain->stats();
   const double adv = static_cast<double>(tank.driver->records().size());
   std::printf(
-      "IDA per advance: %.2f steps, %.1f residuals, %.3f Jacobians, %.3f error-test "
-      "failures, %.3f convergence failures (%zu advances)\n",
+      "IDA per advance: %.2f steps, %.1f residuals, %.3f Jacobians, %.3f reused factorisations, "
+      "%.3f error-test failures, %.3f convergence failures (%zu advances)\n",
       static_cast<double>(st.steps) / adv, static_cast<double>(st.residual_evals) / adv,
-      static_cast<double>(st.jacobian_evals) / adv,
+      static_cast<double>(st.jacobian_evals) / adv, static_cast<double>(st.jacobian_reuses) / adv,
       static_cast<double>(st.error_test_failures) / adv,
       static_cast<double>(st.convergence_failures) / adv, tank.driver->records().size());
   std::printf("stem energy (kinetic + elastic) at the end %.3g J, work by the fluid %.3g J\n",

@@ -45,6 +45,7 @@ ChainDae::ChainDae(const ChainModel& model, double atol_position)
   time_scale_ = 1.0 / beam::first_mode_omega(EI, mass_per_length, rod.length);
   bodies_.resize(model_.size());
   wrenches_.resize(model_.size());
+  initial_value_lu_ = std::make_shared<InitialValueLu>();
 }
 
 void ChainDae::differential_ids(double* id) const {
@@ -304,11 +305,13 @@ void ChainDae::consistent_initial_values(double t, double* y, double* yp) {
   const int size = 9 * n;
   std::vector<Eigen::Triplet<double>> trip;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(size);
+  // Every block entry, zeros included: the pattern is then the same at every call, and the
+  // LU's symbolic analysis is done once (a restart at every fluid step calls this each time).
+  trip.reserve(static_cast<std::size_t>(n) * 9 * 13);
   auto add_block = [&trip](int r0, int c0, const Matrix3d& m) {
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b)
-        if (m(a, b) != 0.0)
-          trip.emplace_back(r0 + a, c0 + b, m(a, b));
+        trip.emplace_back(r0 + a, c0 + b, m(a, b));
   };
   const Matrix3d I3 = Matrix3d::Identity();
   for (int j = 0; j < n; ++j) {
@@ -347,8 +350,12 @@ void ChainDae::consistent_initial_values(double t, double* y, double* yp) {
   }
   Eigen::SparseMatrix<double> A(size, size);
   A.setFromTriplets(trip.begin(), trip.end());
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
-  lu.compute(A);
+  auto& lu = *initial_value_lu_;
+  if (!initial_value_pattern_ready_) {
+    lu.analyzePattern(A);
+    initial_value_pattern_ready_ = true;
+  }
+  lu.factorize(A);
   if (lu.info() != Eigen::Success) {
     throw std::runtime_error(
         "consistent initial conditions: the chain's acceleration system is "

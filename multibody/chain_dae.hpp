@@ -19,6 +19,8 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
 
 #include "multibody/chain_model.hpp"
 #include "multibody/dae_system.hpp"
@@ -109,6 +111,11 @@ class ChainDae : public DaeSystem {
   mutable std::vector<Eigen::Matrix3d> added_mass_;
   mutable std::vector<BodyKinematics> bodies_;
   mutable std::vector<Wrench> wrenches_;
+  // consistent_initial_values' sparse LU, its symbolic analysis kept between calls (the
+  // pattern depends only on the chain's topology).
+  using InitialValueLu = Eigen::SparseLU<Eigen::SparseMatrix<double>>;
+  std::shared_ptr<InitialValueLu> initial_value_lu_;
+  bool initial_value_pattern_ready_ = false;
   std::string failure_;
 };
 

@@ -43,8 +43,11 @@ class ChainSystem {
   // `initial_step` [s] (0: the chain's own hint). The coupling restarts at every advance
   // because its held wrenches jump there (docs/COUPLING.md, "The stem's integrator").
   void restart(double initial_step = 0.0);
-  // restart() before an advance to t after the wrenches were set: the first step is IDA's last
-  // one, capped at the advance t - time() (the hint if no step was taken yet).
+  // restart() before an advance to t after the wrenches were set: the first step is the largest
+  // step of the previous advance, doubled when that advance had no error-test or convergence
+  // failure, and the whole advance t - time() when it would be more than half of it (the hint if
+  // no step was taken yet). The first Newton matrix reuses the previous factorisation when its
+  // cj is close (IntegratorOptions::reuse_newton_matrix).
   void restart_for_advance_to(double t);
   // Integrates to time t. Throws IntegrationError with a diagnosis when IDA fails.
   void advance_to(double t);

@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <type_traits>
 
 #include <ida/ida.h>
+#include <ida/ida_ls.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_band.h>
@@ -70,11 +72,6 @@ const char* advice_for(int flag) {
   }
 }
 
-int residual_trampoline(realtype t, N_Vector y, N_Vector yp, N_Vector r, void* user) {
-  auto* system = static_cast<DaeSystem*>(user);
-  return system->residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp), N_VGetArrayPointer(r));
-}
-
 void error_handler(int, const char* module, const char* function, char* msg, void* user) {
   auto* text = static_cast<std::string*>(user);
   *text = std::string(module) + "/" + function + ": " + msg;
@@ -89,14 +86,187 @@ void check(int flag, const char* call) {
 
 }  // namespace
 
+// Newton-matrix reuse across restarts. IDA factorises a new Newton matrix J = dF/dy + cj dF/dy'
+// on the first step of every run, so a restart at every fluid step (the coupling's) pays one
+// difference-quotient Jacobian (one residual per column group of the band) and one band LU per
+// advance. The Jacobian callback below lets the first setup of a run take the previous run's
+// factorisation instead, when its cj is within kReuseCjTolerance of the one the factorisation
+// was made for and it has been reused fewer than kMaxReuses times in a row. Every other setup
+// IDA asks for within a run (after a convergence failure, a change of cj, its periodic
+// refresh) gets a fresh matrix, so IDA's own Newton safeguards are untouched; a stale matrix
+// changes only Newton's convergence rate, never the solution it converges to.
 struct IdaIntegrator::Impl {
   std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter> ctx;
-  VectorPtr y, yp, id, atol;
-  std::unique_ptr<_generic_SUNMatrix, MatrixDeleter> matrix;
-  std::unique_ptr<_generic_SUNLinearSolver, SolverDeleter> solver;
+  VectorPtr y, yp, id, atol, weights;
+  std::unique_ptr<_generic_SUNMatrix, MatrixDeleter> matrix, factored;
+  std::unique_ptr<_generic_SUNLinearSolver, SolverDeleter> band, solver;
   std::unique_ptr<void, IdaDeleter> mem;
   std::string last_message;  // from IDA's error handler
+  DaeSystem* system = nullptr;
+  // Reuse state.
+  bool reuse_enabled = true;
+  bool have_factored = false;     // `factored` holds the LU of a Newton matrix
+  double factored_cj = 0.0;       // its cj [1/s]
+  double pending_cj = 0.0;        // cj of the matrix the callback just built
+  bool reuse_next_setup = false;  // the callback chose to reuse `factored`
+  int consecutive_reuses = 0;
+  // Counters of the current run (zeroed with IDA's own at every initialize).
+  long setups_in_run = 0;
+  long reuses_in_run = 0;
+  long dq_residuals_in_run = 0;  // residuals of the difference-quotient Jacobians
 };
+
+namespace {
+
+using Impl = IdaIntegrator::Impl;
+
+// Relative difference between the cj of a run's first Newton matrix and that of the previous
+// factorisation up to which the factorisation is reused, and the most reuses in a row.
+constexpr double kReuseCjTolerance = 0.2;
+constexpr int kMaxReuses = 20;
+
+Impl& impl_of(void* user) {
+  return *static_cast<Impl*>(user);
+}
+
+int residual_trampoline(realtype t, N_Vector y, N_Vector yp, N_Vector r, void* user) {
+  return impl_of(user).system->residual(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
+                                        N_VGetArrayPointer(r));
+}
+Impl& impl_of(SUNLinearSolver S) {
+  return *static_cast<Impl*>(S->content);
+}
+
+// The band difference-quotient Jacobian J = dF/dy + cj dF/dy' as IDA's own (idaLsBandDQJac):
+// columns j, j + w, j + 2w, ... (w = ml + mu + 1) perturbed together, y_j by
+// inc = max(sqrt(eps) max(|y_j|, |h y'_j|), 1 / weight_j) (signed as h y'_j) and y'_j by cj inc.
+int band_difference_quotient(Impl& m, realtype t, realtype cj, N_Vector y, N_Vector yp, N_Vector r,
+                             SUNMatrix J, N_Vector ytemp, N_Vector yptemp, N_Vector rtemp) {
+  void* mem = m.mem.get();
+  const sunindextype n = N_VGetLength(y);
+  const sunindextype mu = SUNBandMatrix_UpperBandwidth(J);
+  const sunindextype ml = SUNBandMatrix_LowerBandwidth(J);
+  IDAGetErrWeights(mem, m.weights.get());
+  realtype h = 0.0;
+  IDAGetCurrentStep(mem, &h);
+  const double srur = std::sqrt(std::numeric_limits<double>::epsilon());
+  const double* yv = N_VGetArrayPointer(y);
+  const double* ypv = N_VGetArrayPointer(yp);
+  const double* rv = N_VGetArrayPointer(r);
+  const double* w = N_VGetArrayPointer(m.weights.get());
+  double* yt = N_VGetArrayPointer(ytemp);
+  double* ypt = N_VGetArrayPointer(yptemp);
+  double* rt = N_VGetArrayPointer(rtemp);
+  N_VScale(1.0, y, ytemp);
+  N_VScale(1.0, yp, yptemp);
+  auto increment = [&](sunindextype j) {
+    double inc = std::max(srur * std::max(std::abs(yv[j]), std::abs(h * ypv[j])), 1.0 / w[j]);
+    if (h * ypv[j] < 0.0)
+      inc = -inc;
+    return (yv[j] + inc) - yv[j];
+  };
+  const sunindextype width = ml + mu + 1;
+  const sunindextype groups = std::min(width, n);
+  for (sunindextype g = 0; g < groups; ++g) {
+    for (sunindextype j = g; j < n; j += width) {
+      const double inc = increment(j);
+      yt[j] += inc;
+      ypt[j] += cj * inc;
+    }
+    const int flag = m.system->residual(t, yt, ypt, rt);
+    ++m.dq_residuals_in_run;
+    if (flag != 0)
+      return flag;
+    for (sunindextype j = g; j < n; j += width) {
+      yt[j] = yv[j];
+      ypt[j] = ypv[j];
+      const double inc = increment(j);
+      realtype* column = SUNBandMatrix_Column(J, j);
+      const sunindextype i0 = std::max<sunindextype>(0, j - mu);
+      const sunindextype i1 = std::min<sunindextype>(n - 1, j + ml);
+      for (sunindextype i = i0; i <= i1; ++i)
+        SM_COLUMN_ELEMENT_B(column, i, j) = (rt[i] - rv[i]) / inc;
+    }
+  }
+  return 0;
+}
+
+int newton_matrix(realtype t, realtype cj, N_Vector y, N_Vector yp, N_Vector r, SUNMatrix J,
+                  void* user, N_Vector tmp1, N_Vector tmp2, N_Vector tmp3) {
+  Impl& m = impl_of(user);
+  const bool first_of_run = m.setups_in_run++ == 0;
+  if (m.reuse_enabled && first_of_run && m.have_factored && m.consecutive_reuses < kMaxReuses &&
+      std::abs(cj / m.factored_cj - 1.0) <= kReuseCjTolerance) {
+    m.reuse_next_setup = true;
+    ++m.consecutive_reuses;
+    ++m.reuses_in_run;
+    return 0;
+  }
+  m.reuse_next_setup = false;
+  m.consecutive_reuses = 0;
+  m.pending_cj = cj;
+  return band_difference_quotient(m, t, cj, y, yp, r, J, tmp1, tmp2, tmp3);
+}
+
+// The linear solver IDA sees: the band LU, whose setup either factorises the new matrix (and
+// keeps a copy of the factors) or, when newton_matrix chose reuse, restores the kept factors
+// (the band solver's pivots are still those of that factorisation).
+SUNLinearSolver_Type reusing_type(SUNLinearSolver) {
+  return SUNLINEARSOLVER_DIRECT;
+}
+SUNLinearSolver_ID reusing_id(SUNLinearSolver) {
+  return SUNLINEARSOLVER_CUSTOM;
+}
+int reusing_initialize(SUNLinearSolver S) {
+  return SUNLinSolInitialize(impl_of(S).band.get());
+}
+// The whole stored band, the LU's fill-in rows above the upper bandwidth included
+// (SUNMatCopy copies only the matrix's own band, which would drop part of U).
+void copy_factors(SUNMatrix from, SUNMatrix to) {
+  const sunindextype length = SUNBandMatrix_LDim(from) * SUNBandMatrix_Columns(from);
+  std::copy(SUNBandMatrix_Data(from), SUNBandMatrix_Data(from) + length, SUNBandMatrix_Data(to));
+}
+int reusing_setup(SUNLinearSolver S, SUNMatrix A) {
+  Impl& m = impl_of(S);
+  if (m.reuse_next_setup) {
+    m.reuse_next_setup = false;
+    copy_factors(m.factored.get(), A);
+    return 0;
+  }
+  const int flag = SUNLinSolSetup(m.band.get(), A);
+  m.have_factored = flag == 0 && m.reuse_enabled;
+  if (m.have_factored)
+    copy_factors(A, m.factored.get());
+  m.factored_cj = m.pending_cj;
+  return flag;
+}
+int reusing_solve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol) {
+  return SUNLinSolSolve(impl_of(S).band.get(), A, x, b, tol);
+}
+sunindextype reusing_last_flag(SUNLinearSolver S) {
+  return SUNLinSolLastFlag(impl_of(S).band.get());
+}
+int reusing_free(SUNLinearSolver S) {
+  SUNLinSolFreeEmpty(S);  // the band solver and the matrices belong to Impl
+  return 0;
+}
+
+SUNLinearSolver make_reusing_solver(Impl& m, SUNContext ctx) {
+  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+  if (!S)
+    return nullptr;
+  S->content = &m;
+  S->ops->gettype = reusing_type;
+  S->ops->getid = reusing_id;
+  S->ops->initialize = reusing_initialize;
+  S->ops->setup = reusing_setup;
+  S->ops->solve = reusing_solve;
+  S->ops->lastflag = reusing_last_flag;
+  S->ops->free = reusing_free;
+  return S;
+}
+
+}  // namespace
 
 IdaIntegrator::IdaIntegrator(DaeSystem& system, const IntegratorOptions& options)
     : impl_(std::make_unique<Impl>()), system_(system), options_(options) {
@@ -128,8 +298,15 @@ IdaIntegrator::IdaIntegrator(DaeSystem& system, const IntegratorOptions& options
   upper = std::min<int>(upper, static_cast<int>(n) - 1);
   lower = std::min<int>(lower, static_cast<int>(n) - 1);
   impl_->matrix.reset(SUNBandMatrix(n, upper, lower, ctx));
-  impl_->solver.reset(SUNLinSol_Band(impl_->y.get(), impl_->matrix.get(), ctx));
-  if (!impl_->matrix || !impl_->solver)
+  impl_->factored.reset(SUNBandMatrix(n, upper, lower, ctx));
+  impl_->weights.reset(N_VNew_Serial(n, ctx));
+  if (!impl_->matrix || !impl_->factored || !impl_->weights)
+    throw std::runtime_error("could not allocate band solver");
+  impl_->band.reset(SUNLinSol_Band(impl_->y.get(), impl_->matrix.get(), ctx));
+  impl_->system = &system;
+  impl_->reuse_enabled = options.reuse_newton_matrix;
+  impl_->solver.reset(make_reusing_solver(*impl_, ctx));
+  if (!impl_->band || !impl_->solver)
     throw std::runtime_error("could not allocate band solver");
   impl_->mem.reset(IDACreate(ctx));
   if (!impl_->mem)
@@ -148,10 +325,11 @@ void IdaIntegrator::initialize(double t0, const std::vector<double>& y,
   void* mem = impl_->mem.get();
   if (!initialized_) {
     check(IDAInit(mem, residual_trampoline, t0, impl_->y.get(), impl_->yp.get()), "IDAInit");
-    check(IDASetUserData(mem, &system_), "IDASetUserData");
+    check(IDASetUserData(mem, impl_.get()), "IDASetUserData");
     check(IDASetErrHandlerFn(mem, error_handler, &impl_->last_message), "IDASetErrHandlerFn");
     check(IDASVtolerances(mem, options_.rtol, impl_->atol.get()), "IDASVtolerances");
     check(IDASetLinearSolver(mem, impl_->solver.get(), impl_->matrix.get()), "IDASetLinearSolver");
+    check(IDASetJacFn(mem, newton_matrix), "IDASetJacFn");
     check(IDASetId(mem, impl_->id.get()), "IDASetId");
     // Index-2 multipliers must not take part in the local error test.
     check(IDASetSuppressAlg(mem, SUNTRUE), "IDASetSuppressAlg");
@@ -168,8 +346,11 @@ void IdaIntegrator::initialize(double t0, const std::vector<double>& y,
     before_restart_ = stats();
     check(IDAReInit(mem, t0, impl_->y.get(), impl_->yp.get()), "IDAReInit");
   }
-  check(IDASetInitStep(mem, initial_step > 0.0 ? initial_step : system_.initial_step_hint()),
-        "IDASetInitStep");
+  first_step_ = initial_step > 0.0 ? initial_step : system_.initial_step_hint();
+  impl_->setups_in_run = 0;
+  impl_->reuses_in_run = 0;
+  impl_->dq_residuals_in_run = 0;
+  check(IDASetInitStep(mem, first_step_), "IDASetInitStep");
   time_ = t0;
 }
 
@@ -182,6 +363,14 @@ void IdaIntegrator::advance_to(double t) {
   check(IDASetStopTime(mem, t), "IDASetStopTime");
   realtype reached = time_;
   impl_->last_message.clear();
+  largest_step_ = 0.0;
+  long failures_before = 0;
+  {
+    long e = 0, c = 0;
+    IDAGetNumErrTestFails(impl_->mem.get(), &e);
+    IDAGetNumNonlinSolvConvFails(impl_->mem.get(), &c);
+    failures_before = e + c;
+  }
   // One step at a time: IDA clips the step that would pass the stop time but never stretches
   // the one before it, which can leave a sliver of a step, and the index-2 Newton matrix is
   // conditioned like 1/h^2. When the remainder lies between one and two steps, a step cap
@@ -200,6 +389,10 @@ void IdaIntegrator::advance_to(double t) {
     realtype h = 0.0, tn = 0.0;
     IDAGetCurrentStep(mem, &h);
     IDAGetCurrentTime(mem, &tn);
+    long steps_in_run = 0;
+    IDAGetNumSteps(mem, &steps_in_run);
+    if (steps_in_run == 0)
+      h = first_step_;  // before a run's first step IDA reports no step of its own yet
     const double remaining = t - tn;
     if (h > 0.0 && remaining > h && remaining < 2.0 * h) {
       IDASetMaxStep(mem, 0.5 * remaining * (1.0 + 1e-12));
@@ -209,11 +402,22 @@ void IdaIntegrator::advance_to(double t) {
       capped = false;
     }
     flag = IDASolve(mem, t, &reached, impl_->y.get(), impl_->yp.get(), IDA_ONE_STEP);
+    if (flag >= 0) {
+      realtype last = 0.0;
+      IDAGetLastStep(mem, &last);
+      largest_step_ = std::max(largest_step_, static_cast<double>(last));
+    }
     if (flag < 0 || flag == IDA_TSTOP_RETURN || reached >= t)
       break;
   }
   if (capped)
     IDASetMaxStep(mem, options_.max_step);
+  {
+    long e = 0, c = 0;
+    IDAGetNumErrTestFails(mem, &e);
+    IDAGetNumNonlinSolvConvFails(mem, &c);
+    failures_last_advance_ = e + c - failures_before;
+  }
   if (flag < 0) {
     std::ostringstream msg;
     realtype h = 0.0;
@@ -283,7 +487,12 @@ IntegratorStats IdaIntegrator::stats() const {
   IDAGetNumErrTestFails(mem, &s.error_test_failures);
   IDAGetNumNonlinSolvConvFails(mem, &s.convergence_failures);
   IDAGetLastStep(mem, &s.last_step);
+  s.largest_step = largest_step_;
+  s.failures_last_advance = failures_last_advance_;
   IDAGetLastOrder(mem, &s.last_order);
+  s.residual_evals += impl_->dq_residuals_in_run;
+  s.jacobian_reuses = impl_->reuses_in_run;
+  s.jacobian_evals -= impl_->reuses_in_run;
   const IntegratorStats& b = before_restart_;
   s.steps += b.steps;
   s.residual_evals += b.residual_evals;
@@ -291,6 +500,7 @@ IntegratorStats IdaIntegrator::stats() const {
   s.newton_iterations += b.newton_iterations;
   s.error_test_failures += b.error_test_failures;
   s.convergence_failures += b.convergence_failures;
+  s.jacobian_reuses += b.jacobian_reuses;
   return s;
 }
 

@@ -1,5 +1,6 @@
 // RAII wrapper around SUNDIALS IDA (v6) for any DaeSystem: variable-order BDF with a banded
-// difference-quotient Jacobian (cost independent of the chain's length per column group),
+// difference-quotient Jacobian (cost independent of the chain's length per column group; the
+// first factorisation after a restart may be the previous run's, ida_integrator.cpp),
 // algebraic variables excluded from the error test, and IDA's failure flags turned into
 // plain-language diagnoses (what failed, when, where, what to try).
 #pragma once
@@ -18,12 +19,19 @@ struct IntegratorOptions {
   int max_order = 5;        // BDF order cap (1..5)
   long max_steps = 500000;  // internal steps allowed per advance
   double max_step = 0.0;    // [s], 0 = no limit
+  // The first Newton matrix after a restart (initialize on a started integrator) reuses the
+  // previous run's factorisation when its cj is close (ida_integrator.cpp); false: IDA's
+  // behaviour, a new Jacobian and LU at every restart.
+  bool reuse_newton_matrix = true;
 };
 
 struct IntegratorStats {
   long steps = 0, residual_evals = 0, jacobian_evals = 0, newton_iterations = 0;
   long error_test_failures = 0, convergence_failures = 0;
+  long jacobian_reuses = 0;  // restarts whose first Newton matrix was the previous factorisation
   double last_step = 0.0;
+  double largest_step = 0.0;       // [s] the largest step of the latest advance_to (0: none yet)
+  long failures_last_advance = 0;  // error-test + convergence failures in the latest advance_to
   int last_order = 0;
 };
 
@@ -61,12 +69,16 @@ class IdaIntegrator {
   // counters); last_step and last_order are the current run's.
   IntegratorStats stats() const;
 
+  struct Impl;  // SUNDIALS objects (ida_integrator.cpp)
+
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
   DaeSystem& system_;
   IntegratorOptions options_;
   IntegratorStats before_restart_;  // counters of the runs before the latest restart
+  double largest_step_ = 0.0;       // [s] over the latest advance_to
+  long failures_last_advance_ = 0;  // error-test + convergence failures in it
+  double first_step_ = 0.0;         // [s] the first step of the current run (IDASetInitStep)
   double time_ = 0.0;
   bool initialized_ = false;
 };
