@@ -329,6 +329,7 @@ void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::Particle
     exchange_seconds_ += seconds_since(t_start) - chain_time;
     if (!held) {
       check_crawl(t, dt, ida_steps, force_before);
+      check_collapse(t, dt, force_before);
       check_growth(t);
     }
     return;
@@ -384,6 +385,58 @@ void StemDriver::check_crawl(double t, double dt, long ida_steps,
        "1 ms held a 1 GPa stem in steady flow and in waves, tests/coupling), fewer and longer "
        "segments "
        "(>= 2 dp), a larger <coupling filter_time> or added_mass, or a finer dp";
+  throw CouplingInstabilityError(m.str(), t);
+}
+
+void StemDriver::check_collapse(double t, double dt, const Eigen::Vector3d& force_before) {
+  if (!guard.enabled || !(guard.collapse_ratio > 0.0) || guard.collapse_advances < 1 ||
+      guard.collapse_reference < 1)
+    return;
+  const auto recent = static_cast<std::size_t>(guard.collapse_advances);
+  const auto reference = static_cast<std::size_t>(guard.collapse_reference);
+  const double jump = (force_sum_ - force_before).norm();
+  collapse_steps_.emplace_back(dt, jump);
+  collapse_recent_dt_ += dt;
+  collapse_recent_jump_ += jump;
+  if (collapse_steps_.size() > recent) {
+    // The oldest of the recent window moves to the reference window.
+    const std::pair<double, double>& moved = collapse_steps_[collapse_steps_.size() - 1 - recent];
+    collapse_recent_dt_ -= moved.first;
+    collapse_recent_jump_ -= moved.second;
+    collapse_reference_dt_ += moved.first;
+  }
+  if (collapse_steps_.size() > recent + reference) {
+    collapse_reference_dt_ -= collapse_steps_.front().first;
+    collapse_steps_.pop_front();
+  }
+  if (collapse_steps_.size() < recent + reference)
+    return;
+  const double recent_mean = collapse_recent_dt_ / static_cast<double>(recent);
+  collapse_best_reference_ =
+      std::max(collapse_best_reference_, collapse_reference_dt_ / static_cast<double>(reference));
+  const double reference_mean = collapse_best_reference_;
+  if (recent_mean >= guard.collapse_ratio * reference_mean)
+    return;
+  const double mean_jump = collapse_recent_jump_ / static_cast<double>(recent);
+  const mb::ChainModel& model = chain_->model();
+  const Eigen::Vector3d tip = chain_->tip();
+  std::ostringstream m;
+  m << std::setprecision(3) << "stem '" << model.rod.name
+    << "': the fluid's time step collapses at t = " << t << " s: its mean over the " << recent
+    << " latest fluid steps is " << recent_mean << " s, " << std::fixed << std::setprecision(3)
+    << recent_mean / reference_mean << std::defaultfloat << std::setprecision(3)
+    << " of the largest mean over " << reference << " consecutive steps before them, "
+    << reference_mean << " s (the guard stops below " << guard.collapse_ratio
+    << "); the latest step " << dt << " s. The fluid force on the stem (" << force_sum_.x() << ", "
+    << force_sum_.y() << ", " << force_sum_.z() << ") N changes by " << mean_jump
+    << " N per fluid step on average over those steps; tip at (" << tip.x() << ", " << tip.y()
+    << ", " << tip.z()
+    << ") m. Likely cause: an unstable fluid-stem exchange shaking the "
+       "fluid at the stem (a stiff stem's segment-scale modes, or a light stem's segments), "
+       "which shortens the fluid's CFL step. Remedies: Kelvin-Voigt joint damping (<stem "
+       "damping_time>, 1 ms held a 1 GPa stem in steady flow and in waves, tests/coupling), "
+       "fewer and longer segments (>= 2 dp), a larger <coupling filter_time> or added_mass, or "
+       "a finer dp";
   throw CouplingInstabilityError(m.str(), t);
 }
 

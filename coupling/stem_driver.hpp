@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -79,6 +80,16 @@ struct StemGuardOptions {
   // times shorter than the fluid step that drives it makes the run crawl. 0 disables it.
   long max_mean_steps = 100;
   int crawl_advances = 100;
+  // Time-step collapse guard: the run stops when the fluid's mean step over the last
+  // `collapse_advances` advances falls below `collapse_ratio` times the largest mean over
+  // `collapse_reference` consecutive advances before them. An unstable exchange shakes the
+  // fluid at the stem, and the fluid's CFL step falls (the 1 GPa stem in waves: the force's
+  // step-to-step change grew 100x from t ~ 3.7 s, the step from 4.4e-4 to 1.1e-4 s by 4.2 s,
+  // while its IDA no longer crawled). Healthy coupled runs keep the ratio above 0.74
+  // (docs/COUPLING.md, "Time-step collapse guard"). 0 disables it.
+  double collapse_ratio = 0.5;
+  int collapse_advances = 100;
+  int collapse_reference = 1000;
 };
 
 // Thrown by StemDriver when its guard trips: the stem, the time, the energy growth, the likely
@@ -180,6 +191,7 @@ class StemDriver : public sph::BoundaryDriver<3> {
   // Feeds the guard the energy after an advance to t; throws CouplingInstabilityError.
   void check_growth(double t);
   void check_crawl(double t, double dt, long ida_steps, const Eigen::Vector3d& force_before);
+  void check_collapse(double t, double dt, const Eigen::Vector3d& force_before);
 
   std::shared_ptr<mb::ChainSystem> chain_;
   StemGeometry geometry_;
@@ -225,6 +237,12 @@ class StemDriver : public sph::BoundaryDriver<3> {
   std::vector<std::pair<double, double>> guard_growing_;  // (time, energy)
   std::vector<long> crawl_steps_;  // IDA steps of the latest advances (ring of crawl_advances)
   std::size_t crawl_next_ = 0;     // next slot of crawl_steps_
+  // Collapse guard: the fluid steps of the latest collapse_reference + collapse_advances
+  // advances (oldest first) with the sums of the two windows, and the force changes of the
+  // recent window summed.
+  std::deque<std::pair<double, double>> collapse_steps_;  // (dt [s], |force change| [N])
+  double collapse_recent_dt_ = 0.0, collapse_reference_dt_ = 0.0, collapse_recent_jump_ = 0.0;
+  double collapse_best_reference_ = 0.0;  // [s] largest reference-window mean so far
 };
 
 }  // namespace kelp::coupling

@@ -268,19 +268,24 @@ TEST(StemInWavesValidation, VeryStiffStemWithJointDampingSwaysStably) {
   EXPECT_LE(std::abs(w.sway1), (1.0 + kSwayTolerance) * high);
 }
 
-// The very stiff stem (1 GPa) is not stable in these waves: from t ~ 3.4 s the fluid's dt falls
-// (4.4e-4 -> 7e-5 s by 3.7 s), single advances of the stem need 3 000-18 000 IDA steps, and the
-// fluid force grows to -5.7 N (wave forces here are ~1 N) with the tip 19 mm back by 3.9 s
-// (a run without the crawl guard, 1211 s of wall time to get there). The crawl guard stops it:
-// the chain's IDA steps over 100 fluid steps average 139 at t = 3.58 s (from that run's
-// ida_steps column). The run must stop with that diagnosis before the end.
-TEST(StemInWavesValidation, VeryStiffStemStopsWithTheCrawlDiagnosis) {
+// The very stiff stem (1 GPa) without joint damping is not stable in these waves. Its exchange
+// goes unstable from t ~ 3.7 s: the force's step-to-step change grows 100x (2 mN -> 0.19 N per
+// fluid step), the force to 6.7 N (wave forces here are ~1 N), and the fluid's CFL step falls
+// from 4.4e-4 to 1.1e-4 s by 4.2 s. Until session 7 its IDA crawled there (3 000-18 000 steps in
+// single advances) and the crawl guard stopped it at 3.58 s; with the restart's first step from
+// the previous advance's largest step and no sliver steps (docs/COUPLING.md, "The stem's
+// integrator") IDA takes 3-12 steps per advance to the end, and the run completed the 4.2 s with
+// a tip sway in the Morison band, while the exchange blew up. The time-step collapse guard stops
+// it now: the mean step over 100 fluid steps falls below half the largest mean over 1000 (at
+// t = 4.07 s in that run's coupling record; the healthy stems of these tests stay above 0.74).
+// The run must stop with that diagnosis before the end.
+TEST(StemInWavesValidation, VeryStiffStemStopsWithTheTimeStepCollapseDiagnosis) {
   const WavesRun w = run_short_flume(
       "_stiff", {"stem.youngs_modulus=1e9", "run.end_time=" + std::to_string(kExtremeEnd)});
   ASSERT_EQ(w.run.status, app::RunStatus::Failed);
   EXPECT_LT(w.run.end_time, kExtremeEnd);
-  for (const char* word :
-       {"stem 'stem' crawls at t = ", "IDA steps per fluid step", "damping_time"}) {
+  for (const char* word : {"stem 'stem': the fluid's time step collapses at t = ",
+                           "N per fluid step", "damping_time"}) {
     EXPECT_NE(w.run.diagnosis.find(word), std::string::npos) << word << " in: " << w.run.diagnosis;
   }
   std::printf("stopped at t = %.4f s after %.0f s: %s\n", w.run.end_time, w.run.wall_seconds,

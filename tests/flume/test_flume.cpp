@@ -242,16 +242,17 @@ TEST(Flume, Validation2DStemGaugeWithMdbcAndSymplectic) {
 // front (c_g = 0.56 m/s) has passed the last gauge. The X2 term's own wave is F2 - F1. Asserted:
 // it opposes the 1st-order paddle's free wave (phase within twice its standard error of 180
 // deg; sigma_F = rms / sqrt(9) per run, from the fits' residuals over the 9 gauges) and
-// reduces the free wave. Its amplitude against linear theory, Biesel's m1(k2 h) X2 = 1.53 mm, is
-// printed and not asserted: it is 0.72 +- 0.14 of it (2 sigma low), although the same flume
-// radiates 1.01-1.06 of Biesel for a 2 omega motion alone (the transfer test below).
-// Measured (15 Dec 2026, this test, 152 s on one core): F1 3.30 mm, F2 2.21 mm, F2 - F1 1.10 mm
-// +- 0.22 mm (0.72 of theory) at 174 +- 11 deg from F1 (kelp run of the case file with these
-// gauges: 3.13, 1.93, 1.21 mm at -175 deg). The 1st-order
-// paddle's free wave is twice the theory's 1.53 mm; what makes the rest is not known, and it
-// leaves a beat in |Z2| of 6.3-10.2 mm along the flume with the 2nd-order paddle (5.1-11.1 mm
-// with the 1st). Before coefh 1.2, mDBC and the symplectic scheme, F2 - F1 was measured at
-// 126 deg from F1 (docs/WAVES.md).
+// reduces the free wave, and its amplitude matches linear theory, Biesel's m1(k2 h) X2 =
+// 1.53 mm, within twice its standard error (the same flume radiates 1.01-1.06 of Biesel for a
+// 2 omega motion alone, the transfer test below).
+// Measured (15 Dec 2026, session 7, with the bed under the paddle mirrored through the face's
+// lower edge, PaddleWallGhosts; 150 s on one core): F1 3.46 mm, F2 1.67 mm, F2 - F1 1.90 +-
+// 0.26 mm (1.24 of theory) at 166 +- 8 deg from F1. Before that fix the bed under the paddle had
+// no pressure and the X2 wave was 1.10 +- 0.22 mm (0.72 of theory, 2 sigma low) with F2 2.21 mm.
+// The 1st-order paddle's free wave is 2.3 times the theory's 1.53 mm; what makes the rest is
+// not known, and it leaves a beat in |Z2| of 6.0-9.2 mm along the flume with the 2nd-order
+// paddle (4.7-11.4 mm with the 1st). Before coefh 1.2, mDBC and the symplectic scheme, F2 - F1
+// was measured at 126 deg from F1 (docs/WAVES.md).
 TEST(Flume, ValidationSecondOrderPaddleTermOpposesTheFreeHarmonic) {
   const double k2 = hydro::wave_number(2.0 * kStokes.omega(), kDepth);
   const double a = 0.5 * kHeight;
@@ -309,6 +310,7 @@ TEST(Flume, ValidationSecondOrderPaddleTermOpposesTheFreeHarmonic) {
       std::abs(x2_wave), sigma_wave, theory, angle * 180 / M_PI, sigma_angle * 180 / M_PI);
   EXPECT_GT(angle, M_PI - 2 * sigma_angle);
   EXPECT_LT(std::abs(free[1]), std::abs(free[0]));
+  EXPECT_NEAR(std::abs(x2_wave), theory, 2 * sigma_wave);
 }
 
 // The SPH piston's linear transfer away from the reference wave's kh: a paddle moving as
