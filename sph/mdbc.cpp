@@ -238,8 +238,17 @@ std::size_t assign_paddle_wall_ghosts(ParticleSet<D>& p, const PaddleWallGhosts<
   p.ghost.resize(p.size(), Vec<D>::Zero());
   const Real fd_step = 1.0e-4 * g.dp;
   std::size_t n = 0;
+  // Only this tank's walls: within max_depth of its inner box across the flume (another tank
+  // beside it keeps its own offsets).
+  auto beside = [&g](const Vec<D>& x) {
+    for (int a = 1; a < D; ++a) {
+      if (x[a] < g.tank.lo[a] - g.max_depth || x[a] > g.tank.hi[a] + g.max_depth)
+        return false;
+    }
+    return true;
+  };
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.kind[i] != ParticleKind::FixedBoundary || p.pos[i][0] > g.band_hi)
+    if (p.kind[i] != ParticleKind::FixedBoundary || p.pos[i][0] > g.band_hi || !beside(p.pos[i]))
       continue;
     p.ghost[i] = ghost_offset(walls, p.pos[i], fd_step, g.max_depth);
     n += p.ghost[i].squaredNorm() > 0 ? 1 : 0;

@@ -101,8 +101,9 @@ struct PaddleWallGhosts {
   Real dp = 0;                                             // [m]
 };
 
-// Sets the ghost offsets of the fixed boundary particles with x <= g.band_hi for the paddle face
-// at `face_x` [m]. Returns the number of them given a non-zero offset.
+// Sets the ghost offsets of the fixed boundary particles with x <= g.band_hi, within
+// g.max_depth of the tank's inner box on the other axes, for the paddle face at `face_x` [m].
+// Returns the number of them given a non-zero offset.
 template <int D>
 std::size_t assign_paddle_wall_ghosts(ParticleSet<D>& p, const PaddleWallGhosts<D>& g, Real face_x);
 
