@@ -16,8 +16,9 @@
     what keeps the wave over the first wavelength (docs/WAVES.md, "What damps the wave"):
       coefh 1.2 (h = 1.70 dp), mDBC walls and paddle, the symplectic scheme. With coefh 1.0,
       DBC and Verlet (before 15 Dec 2026) the wave lost 15 % of its height by 1 L.
-  Resolution: dp = 0.025 m (H/dp = 3.6, h/dp = 14; 3.8 k particles, 81 s for 14.45 s on one
-  core): H +2.1 % at 0.5 m, -1.1 % at 2.28 m, u1 at (2.28, 0.175) m -5.1 %, Kr 0.002.
+  Resolution: dp = 0.025 m (H/dp = 3.6, h/dp = 14; 3.8 k particles, 73 s for 14.45 s on one
+  core): H +4.4 % at 0.5 m, -2.6 % at 2.28 m, u1 at (2.28, 0.175) m -5.2 %, Kr 0.006 (with the
+  bed under the paddle mirrored through the paddle's lower edge, 15 Dec 2026).
   Change it with e.g. `kelp run flume2d_regular.xml --set fluid.dp=0.0175` (keep the tank's
   lo x at or below -(3 dp + 48 mm); lo, hi and depth must stay multiples of dp).
 -->
