@@ -66,7 +66,7 @@ void ChainSystem::restart_for_advance_to(double t) {
   // doubles it. More than half the advance: the whole advance (a first step just short of it
   // would leave a sliver of a step, and the index-2 Newton matrix is conditioned like 1/h^2).
   const double advance = t - time();
-  const double step = std::max(s.last_step, s.largest_step);
+  const double step = s.largest_step;
   const double first = s.failures_last_advance == 0 ? 2.0 * step : step;
   restart(first > 0.5 * advance ? advance : first);
 }

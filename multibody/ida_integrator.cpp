@@ -364,13 +364,13 @@ void IdaIntegrator::advance_to(double t) {
   realtype reached = time_;
   impl_->last_message.clear();
   largest_step_ = 0.0;
-  long failures_before = 0;
-  {
+  auto failures = [mem = impl_->mem.get()] {
     long e = 0, c = 0;
-    IDAGetNumErrTestFails(impl_->mem.get(), &e);
-    IDAGetNumNonlinSolvConvFails(impl_->mem.get(), &c);
-    failures_before = e + c;
-  }
+    IDAGetNumErrTestFails(mem, &e);
+    IDAGetNumNonlinSolvConvFails(mem, &c);
+    return e + c;
+  };
+  const long failures_before = failures();
   // One step at a time: IDA clips the step that would pass the stop time but never stretches
   // the one before it, which can leave a sliver of a step, and the index-2 Newton matrix is
   // conditioned like 1/h^2. When the remainder lies between one and two steps, a step cap
@@ -412,12 +412,7 @@ void IdaIntegrator::advance_to(double t) {
   }
   if (capped)
     IDASetMaxStep(mem, options_.max_step);
-  {
-    long e = 0, c = 0;
-    IDAGetNumErrTestFails(mem, &e);
-    IDAGetNumNonlinSolvConvFails(mem, &c);
-    failures_last_advance_ = e + c - failures_before;
-  }
+  failures_last_advance_ = failures() - failures_before;
   if (flag < 0) {
     std::ostringstream msg;
     realtype h = 0.0;
