@@ -32,6 +32,7 @@ add_subdirectory(casefile)
 add_subdirectory(io)
 add_subdirectory(sph)
 add_subdirectory(coupling)
+add_subdirectory(app)
 add_subdirectory(tools)
 add_subdirectory(bench)
 

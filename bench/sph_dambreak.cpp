@@ -57,7 +57,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;
   }
-  const FluidOptions<3>& opt = scene.options;
+  const FluidOptions<3>& opt = scene.model.opt;
   const Domain<3>& dom = scene.domain;
   std::printf(
       "kelp SPH benchmark %s: dp = %g m, kernel %s, scheme %s, %d steps, %s pass, neighbour "
@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
       break;
     omp_set_num_threads(threads);
     auto t_build = std::chrono::steady_clock::now();
-    Simulation<3> sim(scene.particles, opt, dom);
+    Simulation<3> sim(scene.particles, scene.model, dom);
     const std::size_t n = sim.particles().size();
     const std::size_t nf = sim.particles().count(ParticleKind::Fluid);
     sim.step();  // warm-up (first touch, allocations), not timed

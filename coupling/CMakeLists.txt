@@ -3,6 +3,7 @@ add_library(kelp_coupling
   stem_particles.cpp
   stem_driver.cpp
   stem_tank.cpp
+  coupled_stem.cpp
   added_mass.cpp
   hydrostatic_split.cpp
   local_fluid_grid.cpp

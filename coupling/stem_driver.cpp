@@ -30,28 +30,18 @@ Eigen::Vector3d clamp_moment(const mb::ChainModel& model, const mb::ChainState& 
   if (model.joints.empty() || state.orientation.empty())
     return Eigen::Vector3d::Zero();
   const mb::Joint& clamp = model.joints.front();
-  const Eigen::Matrix3d Rp = model.ground_orientation.toRotationMatrix();
-  const Eigen::Matrix3d Rc =
-      state.orientation[static_cast<std::size_t>(clamp.child)].normalized().toRotationMatrix();
-  const Eigen::Matrix3d deviation =
-      Rp.transpose() * Rc * clamp.rest_relative.toRotationMatrix().transpose();
-  const Eigen::Vector3d theta = mb::rotation_vector(Eigen::Quaterniond(deviation));
-  Eigen::Vector3d moment =
-      mb::inverse_left_jacobian(theta).transpose() * clamp.stiffness.cwiseProduct(theta);
-  const Eigen::Vector3d rate =
-      Rp.transpose() * state.angular_velocity[static_cast<std::size_t>(clamp.child)];
-  moment += clamp.damping.cwiseProduct(rate);
-  return -(Rp * moment);
+  const auto child = static_cast<std::size_t>(clamp.child);
+  return clamp.torque_on_child(model.ground_orientation.toRotationMatrix(),
+                               state.orientation[child].normalized().toRotationMatrix(),
+                               state.angular_velocity[child]);
 }
 
 StemDriver::StemDriver(std::shared_ptr<mb::ChainSystem> chain, StemGeometry geometry,
-                       std::int64_t first_id, int group, sph::TimeScheme scheme,
-                       StageCoupling stages)
+                       std::int64_t first_id, int group, StageCoupling stages)
     : chain_(std::move(chain)),
       geometry_(std::move(geometry)),
       first_id_(first_id),
       group_(group),
-      scheme_(scheme),
       stages_(stages) {
   if (!chain_)
     throw std::invalid_argument("StemDriver: null chain");
@@ -230,10 +220,10 @@ std::size_t StemDriver::enable_mdbc_ghosts(double max_depth, sph::ParticleSet<3>
   return given;
 }
 
-void StemDriver::move_to(sph::Real t, const sph::Rates<3>& latest, sph::ParticleSet<3>& p) {
+void StemDriver::move_to(sph::Real t, sph::StepStage stage, const sph::Rates<3>& latest,
+                         sph::ParticleSet<3>& p) {
   const auto t_start = Clock::now();
-  ++calls_;
-  const bool predictor = scheme_ == sph::TimeScheme::Symplectic && (calls_ % 2 == 1);
+  const bool predictor = stage == sph::StepStage::Predictor;
   const bool extrapolate = predictor && stages_ == StageCoupling::CorrectorOnly;
   // A held stem stays where it is: nothing to extrapolate or place.
   if (held && extrapolate)

@@ -111,10 +111,10 @@ class StemDriver : public sph::BoundaryDriver<3> {
   // `chain` must be started at the fluid's start time; the particles of `geometry` must have
   // been added with add_stem_particles(..., group, ...), the first with id `first_id`.
   StemDriver(std::shared_ptr<mb::ChainSystem> chain, StemGeometry geometry, std::int64_t first_id,
-             int group, sph::TimeScheme scheme,
-             StageCoupling stages = StageCoupling::CorrectorOnly);
+             int group, StageCoupling stages = StageCoupling::CorrectorOnly);
 
-  void move_to(sph::Real t, const sph::Rates<3>& latest, sph::ParticleSet<3>& p) override;
+  void move_to(sph::Real t, sph::StepStage stage, const sph::Rates<3>& latest,
+               sph::ParticleSet<3>& p) override;
 
   const mb::ChainSystem& chain() const { return *chain_; }
   const StemGeometry& geometry() const { return geometry_; }
@@ -197,9 +197,7 @@ class StemDriver : public sph::BoundaryDriver<3> {
   StemGeometry geometry_;
   std::int64_t first_id_;
   int group_;
-  sph::TimeScheme scheme_;
   StageCoupling stages_;
-  long calls_ = 0;
   double held_time_ = 0.0;                  // [s] held: the time of the latest would-be advance
   mutable std::vector<std::size_t> slots_;  // cache of collect(), by geometry particle
   mb::ChainState placed_;                   // the state the particles were last placed in

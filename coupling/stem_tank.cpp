@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "coupling/coupled_stem.hpp"
 #include "multibody/reference_stem.hpp"
 #include "sph/geometry.hpp"
 
@@ -51,7 +52,6 @@ StemTank make_stem_tank(StemTankSpec spec) {
   mb::ChainState rest = mb::rest_state(model);
   if (spec.initial_tip_speed != 0.0)
     mb::set_first_mode_velocity(model, spec.initial_tip_speed, Eigen::Vector3d::UnitX(), rest);
-  const StemGeometry geometry = make_stem_geometry(model, spec.particles);
 
   using sph::Vec;
   const double w = 0.5 * spec.width;
@@ -73,15 +73,11 @@ StemTank make_stem_tank(StemTankSpec spec) {
       }
     }
   }
-  tank.fluid_removed = remove_fluid_inside(p, geometry, model, rest, spec.clearance);
-  const std::int64_t first =
-      add_stem_particles(p, geometry, rest, spec.stem_group, spec.fluid.rho0);
-
-  const sph::FluidModel<3> fm = sph::make_fluid_model(spec.fluid);
+  const sph::FluidModel<3> fluid = sph::make_fluid_model(spec.fluid);
   for (auto kind : {sph::ParticleKind::Fluid, sph::ParticleKind::FixedBoundary,
                     sph::ParticleKind::MovingBoundary}) {
-    sph::set_hydrostatic_density<3>(p, kind, spec.depth, spec.fluid.rho0, spec.fluid.gamma, fm.c0,
-                                    g);
+    sph::set_hydrostatic_density<3>(p, kind, spec.depth, spec.fluid.rho0, spec.fluid.gamma,
+                                    fluid.c0, g);
   }
   sph::Domain<3> dom;
   const double pad = (spec.wall_layers + 1) * dp;
@@ -96,41 +92,36 @@ StemTank make_stem_tank(StemTankSpec spec) {
     }
   }
 
-  std::vector<Eigen::Vector3d> rotational;
-  if (spec.added_mass_coefficient > 0.0 && spec.rotational_added_inertia) {
-    rotational = envelope_rotational_inertia(model, spec.added_mass_coefficient, spec.fluid.rho0,
-                                             geometry.section_area(), geometry.diameter);
-    add_rotational_inertia(model, rotational);
-  }
+  // The stem, attached as the case-file driver attaches one (coupling/coupled_stem.hpp).
+  CouplingOptions coupling;
+  coupling.particles = spec.particles;
+  coupling.stages = spec.stages;
+  coupling.added_mass_coefficient = spec.added_mass_coefficient;
+  coupling.added_mass_filter_time = spec.added_mass_filter_time;
+  coupling.rotational_added_inertia = spec.rotational_added_inertia;
+  coupling.hydrostatic_split = spec.hydrostatic_split;
+  coupling.fluid_averaged_density = spec.fluid_averaged_density;
+  coupling.clearance = spec.clearance;
+  coupling.held = spec.held_stem;
+  StemToAttach stem;
+  stem.parts = prepare_coupled_stem(model, coupling, fluid);
+  stem.options = coupling;
+  stem.group = spec.stem_group;
   tank.chain = std::make_shared<mb::ChainSystem>(model, spec.chain);
   tank.chain->add_load(std::make_shared<mb::GravityLoad>(spec.fluid.gravity));
-  std::shared_ptr<ArtificialAddedMass> added;
-  if (spec.added_mass_coefficient > 0.0) {
-    std::vector<double> m(model.size());
-    for (int j = 0; j < model.size(); ++j) {
-      m[j] = spec.added_mass_coefficient * spec.fluid.rho0 * geometry.section_area() *
-             model.segments[j].length;
-    }
-    added = std::make_shared<ArtificialAddedMass>(m);
-    added->set_rotational_inertia(rotational);
-    tank.chain->add_load(added);
-  }
+  if (stem.parts.added_mass)
+    tank.chain->add_load(stem.parts.added_mass);
   tank.chain->start(rest, 0.0);
-  tank.driver = std::make_shared<StemDriver>(tank.chain, geometry, first, spec.stem_group,
-                                             spec.fluid.scheme, spec.stages);
-  tank.driver->set_added_mass(added, spec.added_mass_filter_time);
-  tank.driver->held = spec.held_stem;
-  tank.sim = std::make_unique<sph::Simulation<3>>(std::move(p), spec.fluid, dom);
+  stem.chain = tank.chain;
+  const AttachedStem attached = attach_stems(p, fluid, dom, {stem}).front();
+  tank.fluid_removed = attached.fluid_removed;
+  tank.driver = attached.driver;
+  tank.sim = std::make_unique<sph::Simulation<3>>(std::move(p), fluid, dom);
   if (spec.moving_walls) {
     sph::ImposedMotion<3> still;
     still.displacement = [](sph::Real) { return Vec<3>::Zero().eval(); };
     still.velocity = [](sph::Real) { return Vec<3>::Zero().eval(); };
     tank.sim->set_motion(spec.wall_group, still);
-  }
-  if (spec.hydrostatic_split)
-    tank.driver->enable_hydrostatic_split(fm.kernel, dom, {spec.fluid.rho0, g, spec.depth});
-  if (spec.fluid_averaged_density) {
-    tank.driver->enable_fluid_averaged_density(fm.kernel, dom, fm.eos, spec.fluid.gravity);
   }
   tank.sim->add_driver(tank.driver);
   return tank;

@@ -2,6 +2,7 @@
 add_library(kelp_io
   run_output.cpp
   sph_output.cpp
+  csv_table.cpp
 )
 target_include_directories(kelp_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(kelp_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})

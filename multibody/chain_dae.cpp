@@ -39,10 +39,8 @@ ChainDae::ChainDae(const ChainModel& model, double atol_position)
   if (model_.size() < 1)
     throw std::invalid_argument("chain has no segments");
   const RodSpec& rod = model_.rod;
-  const double EI = rod.youngs_modulus * rod.section.second_moment();
-  const double mass_per_length = rod.density * rod.section.area();
-  force_scale_ = EI / (rod.length * rod.length);
-  time_scale_ = 1.0 / beam::first_mode_omega(EI, mass_per_length, rod.length);
+  force_scale_ = rod.bending_stiffness() / (rod.length * rod.length);
+  time_scale_ = 1.0 / rod.first_mode_omega();
   bodies_.resize(model_.size());
   wrenches_.resize(model_.size());
   initial_value_lu_ = std::make_shared<InitialValueLu>();
@@ -183,18 +181,10 @@ void ChainDae::add_joint_torques(const std::vector<BodyKinematics>& bodies,
   for (int j = 0; j < model_.size(); ++j) {
     const Joint& joint = model_.joints[j];
     const Matrix3d Rp = parent_rotation(j, bodies);
-    const Matrix3d& Rc = bodies[joint.child].rotation;
-    // Deviation from rest, in the parent frame: exp([theta]) = Rp^T Rc R0^T.
-    const Matrix3d dev = Rp.transpose() * Rc * joint.rest_relative.toRotationMatrix().transpose();
-    const Vector3d theta = rotation_vector(Eigen::Quaterniond(dev));
-    Vector3d moment =
-        inverse_left_jacobian(theta).transpose() * joint.stiffness.cwiseProduct(theta);
     const Vector3d omega_parent =
         joint.parent < 0 ? Vector3d::Zero() : bodies[joint.parent].angular_velocity;
-    const Vector3d relative_rate =
-        Rp.transpose() * (bodies[joint.child].angular_velocity - omega_parent);
-    moment += joint.damping.cwiseProduct(relative_rate);
-    const Vector3d torque_on_child = -(Rp * moment);
+    const Vector3d torque_on_child = joint.torque_on_child(
+        Rp, bodies[joint.child].rotation, bodies[joint.child].angular_velocity - omega_parent);
     w[joint.child].torque += torque_on_child;
     if (joint.parent >= 0)
       w[joint.parent].torque -= torque_on_child;

@@ -35,6 +35,14 @@ struct Joint {
   Eigen::Vector3d stiffness = Eigen::Vector3d::Zero();      // (k_bx, k_by, k_t) [N m/rad]
   Eigen::Vector3d damping = Eigen::Vector3d::Zero();        // [N m s/rad]
   Eigen::Quaterniond rest_relative = Eigen::Quaterniond::Identity();  // q_parent^-1 q_child at rest
+
+  // The spring-damper's torque on the child [N m], world frame, for the parent's rotation Rp,
+  // the child's Rc and the child's angular velocity relative to the parent (world frame); the
+  // parent receives its opposite. The one formula the DAE's residual and the clamp's reaction
+  // (coupling) use: M = -Rp (J_l^-T(theta) K theta + C Rp^T omega_rel), exp([theta]) =
+  // Rp^T Rc R0^T.
+  Eigen::Vector3d torque_on_child(const Eigen::Matrix3d& Rp, const Eigen::Matrix3d& Rc,
+                                  const Eigen::Vector3d& relative_angular_velocity) const;
 };
 
 struct ChainModel {

@@ -137,19 +137,12 @@ void set_first_mode_velocity(const ChainModel& model, double tip_speed,
   }
 }
 
-namespace {
-double first_mode_omega(const RodSpec& rod) {
-  const double EI = rod.youngs_modulus * rod.section.second_moment();
-  return beam::first_mode_omega(EI, rod.density * rod.section.area(), rod.length);
-}
-}  // namespace
-
 double relaxation_damping_rate(const ChainModel& model) {
-  return 2.0 * first_mode_omega(model.rod);
+  return 2.0 * model.rod.first_mode_omega();
 }
 
 double relaxation_damping_time(const RodSpec& rod) {
-  return 0.1 / first_mode_omega(rod);
+  return 0.1 / rod.first_mode_omega();
 }
 
 }  // namespace kelp::mb

@@ -5,7 +5,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "multibody/beam_theory.hpp"
 #include "multibody/chain_model.hpp"
+#include "multibody/rotation.hpp"
 
 namespace kelp::mb {
 
@@ -29,6 +31,19 @@ double CircularSection::second_moment() const {
 }
 double CircularSection::polar_moment() const {
   return kPi * std::pow(diameter, 4) / 32.0;
+}
+
+Eigen::Vector3d Joint::torque_on_child(const Eigen::Matrix3d& Rp, const Eigen::Matrix3d& Rc,
+                                       const Eigen::Vector3d& relative_angular_velocity) const {
+  const Eigen::Matrix3d dev = Rp.transpose() * Rc * rest_relative.toRotationMatrix().transpose();
+  const Eigen::Vector3d theta = rotation_vector(Eigen::Quaterniond(dev));
+  Eigen::Vector3d moment = inverse_left_jacobian(theta).transpose() * stiffness.cwiseProduct(theta);
+  moment += damping.cwiseProduct(Rp.transpose() * relative_angular_velocity);
+  return -(Rp * moment);
+}
+
+double RodSpec::first_mode_omega() const {
+  return beam::first_mode_omega(bending_stiffness(), mass_per_length(), length);
 }
 
 double ChainModel::total_mass() const {
@@ -67,8 +82,8 @@ ChainModel discretise(const RodSpec& spec) {
   const double l = spec.length / n;
   const double radius = 0.5 * spec.section.diameter;
   const double area = spec.section.area();
-  const double EI = spec.youngs_modulus * spec.section.second_moment();
-  const double GJ = spec.shear_modulus * spec.section.polar_moment();
+  const double EI = spec.bending_stiffness();
+  const double GJ = spec.torsional_stiffness();
 
   // Body z along the stem; the rest frame maps z to the stem direction.
   model.rest_orientation =

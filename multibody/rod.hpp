@@ -41,6 +41,13 @@ struct RodSpec {
   Eigen::Vector3d base = Eigen::Vector3d::Zero();        // clamp point [m]
   Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  // unit vector base -> tip
   double damping_time = 0.0;  // Kelvin–Voigt time constant beta [s]: c = beta * k
+
+  // Derived once here, used by the discretisation, the DAE's scaling and the relaxation.
+  double bending_stiffness() const { return youngs_modulus * section.second_moment(); }  // EI
+  double torsional_stiffness() const { return shear_modulus * section.polar_moment(); }  // GJ
+  double mass_per_length() const { return density * section.area(); }                    // [kg/m]
+  // First cantilever mode of the continuous stem, 1.8751^2 sqrt(EI / (m L^4)) [rad/s].
+  double first_mode_omega() const;
 };
 
 struct ChainModel;

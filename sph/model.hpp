@@ -94,12 +94,12 @@ struct TaitEos {
 template <int D>
 struct FluidModel {
   FluidOptions<D> opt;
-  Real h;   // [m] smoothing length
-  Real c0;  // [m/s]
-  TaitEos eos;
-  Real eta2;      // 0.01 h^2, regularises 1/r^2
-  Real dt_floor;  // [s]
-  KernelFunction<D> kernel;
+  Real h = 0;   // [m] smoothing length
+  Real c0 = 0;  // [m/s]
+  TaitEos eos{};
+  Real eta2 = 0;                                  // 0.01 h^2, regularises 1/r^2
+  Real dt_floor = 0;                              // [s]
+  KernelFunction<D> kernel{Kernel::Wendland, 1};  // replaced by make_fluid_model
 };
 
 // Validates the options (std::invalid_argument naming the option) and derives the model.

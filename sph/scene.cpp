@@ -289,7 +289,7 @@ void Builder<D>::make_waves(const WavemakerSceneSpec& w, Real g, Real h) {
          "a wavemaker needs gravity, and the case has none; allowed: a <gravity> element, e.g. "
          "acceleration=\"0 0 -9.81\"");
   }
-  const Real depth = w.depth ? *w.depth : scene_.options.h_swl;
+  const Real depth = w.depth ? *w.depth : scene_.model.opt.h_swl;
   const Real dp = spec_.dp;
   try {
     if (w.wave == WaveKind::Regular) {
@@ -513,7 +513,7 @@ Scene<D> Builder<D>::build() {
   if (!(dp > 0))
     fail(spec_.line, fluid_tag, "dp = " + num(dp) + " m; allowed: dp > 0");
   make_domain();
-  FluidOptions<D>& opt = scene_.options;
+  FluidOptions<D> opt;
   opt.dp = dp;
   opt.kernel = spec_.kernel;
   opt.coefh = spec_.coefh;
@@ -593,13 +593,14 @@ Scene<D> Builder<D>::build() {
          "the scene has no fluid particles; allowed: at least one <fluid_box> with particles");
   }
   opt.h_swl = spec_.h_swl ? *spec_.h_swl : (z_max - z_min + dp);
-  FluidModel<D> model = [&] {
+  scene_.model = [&] {
     try {
       return make_fluid_model(opt);
     } catch (const std::invalid_argument& e) {
       fail(spec_.line, fluid_tag, e.what());
     }
   }();
+  const FluidModel<D>& model = scene_.model;
   set_densities(model);
   if (spec_.boundary == BoundaryMethod::Mdbc)
     assign_mdbc_ghosts(model.h);

@@ -170,7 +170,9 @@ struct ScenePart {
 template <int D>
 struct Scene {
   ParticleSet<D> particles;
-  FluidOptions<D> options;
+  // The fluid model (options + derived h, c0, EOS, kernel), compiled once here and handed to
+  // the Simulation and the coupling.
+  FluidModel<D> model;
   Domain<D> domain;
   std::vector<GaugeSpec<D>> gauges;
   std::vector<ScenePart> parts;

@@ -10,11 +10,9 @@
 namespace kelp::sph {
 
 template <int D>
-Simulation<D>::Simulation(ParticleSet<D> particles, const FluidOptions<D>& options,
+Simulation<D>::Simulation(ParticleSet<D> particles, const FluidModel<D>& model,
                           const Domain<D>& domain)
-    : model_(make_fluid_model(options)),
-      p_(std::move(particles)),
-      grid_(domain, 2.0 * model_.h, 2) {
+    : model_(model), p_(std::move(particles)), grid_(domain, 2.0 * model_.h, 2) {
   vel_prev_ = p_.vel;
   rho_prev_ = p_.rho;
   reorder();
@@ -90,7 +88,7 @@ void Simulation<D>::evaluate(Real t) {
 }
 
 template <int D>
-void Simulation<D>::impose_motion(Real t) {
+void Simulation<D>::impose_motion(Real t, StepStage stage) {
   if (!motions_.empty()) {
     for (std::size_t i = 0; i < p_.size(); ++i) {
       if (p_.kind[i] != ParticleKind::MovingBoundary)
@@ -103,7 +101,7 @@ void Simulation<D>::impose_motion(Real t) {
     }
   }
   for (auto& driver : drivers_)
-    driver->move_to(t, rates_, p_);
+    driver->move_to(t, stage, rates_, p_);
 }
 
 template <int D>
@@ -149,7 +147,7 @@ void Simulation<D>::symplectic_step(Real dt) {
       clamp_boundary_density(static_cast<std::size_t>(i));
     }
   }
-  impose_motion(time_ + half);
+  impose_motion(time_ + half, StepStage::Predictor);
   wrap_periodic();
   evaluate(time_ + half);
 #pragma omp parallel for schedule(static)
@@ -164,7 +162,7 @@ void Simulation<D>::symplectic_step(Real dt) {
       clamp_boundary_density(static_cast<std::size_t>(i));
     }
   }
-  impose_motion(time_ + dt);
+  impose_motion(time_ + dt, StepStage::Corrector);
   wrap_periodic();
 }
 
@@ -196,7 +194,7 @@ void Simulation<D>::verlet_step(Real dt) {
     vel_prev_[i] = v;
     rho_prev_[i] = rho;
   }
-  impose_motion(time_ + dt);
+  impose_motion(time_ + dt, StepStage::Whole);
   wrap_periodic();
 }
 

@@ -25,19 +25,22 @@ struct ImposedMotion {
   std::function<Vec<D>(Real t)> velocity;
 };
 
-// Moves boundary particles at each stage of a step: the symplectic scheme calls move_to at
-// t^n + dt/2 (after the predictor, before the mid-step evaluation) and at t^n + dt (after the
-// corrector); Verlet calls it once, at t^n + dt. `latest` are the rates of the evaluation just
-// before the call (at t^n for the first call of a step, at t^n + dt/2 for the second), so the
-// fluid's force on a MovingBoundary particle i is p.mass[i] * latest.acc[i] (pressure and
-// viscous terms, no gravity). Drivers find their particles by kind and group (slots are
-// reordered between steps; p.id is stable) and set pos and vel; they must not touch fluid.
+// The stage of a step at which boundaries are moved: the symplectic scheme moves them at
+// t^n + dt/2 (Predictor: after the predictor, before the mid-step evaluation) and at t^n + dt
+// (Corrector); Verlet once per step, at t^n + dt (Whole).
+enum class StepStage { Predictor, Corrector, Whole };
+
+// Moves boundary particles at each stage of a step (StepStage). `latest` are the rates of the
+// evaluation just before the call (at t^n for the first call of a step, at t^n + dt/2 for the
+// second), so the fluid's force on a MovingBoundary particle i is p.mass[i] * latest.acc[i]
+// (pressure and viscous terms, no gravity). Drivers find their particles by kind and group (slots
+// are reordered between steps; p.id is stable) and set pos and vel; they must not touch fluid.
 // Implementations: ImposedMotion (pistons), the coupled stem.
 template <int D>
 class BoundaryDriver {
  public:
   virtual ~BoundaryDriver() = default;
-  virtual void move_to(Real t, const Rates<D>& latest, ParticleSet<D>& p) = 0;
+  virtual void move_to(Real t, StepStage stage, const Rates<D>& latest, ParticleSet<D>& p) = 0;
 };
 
 // Applied once after every complete step, before the guards (damping zones, sponge layers):
@@ -52,7 +55,10 @@ class StepModifier {
 template <int D>
 class Simulation {
  public:
-  Simulation(ParticleSet<D> particles, const FluidOptions<D>& options, const Domain<D>& domain);
+  // `model` from make_fluid_model (a scene's, sph/scene.hpp); the options form compiles it.
+  Simulation(ParticleSet<D> particles, const FluidModel<D>& model, const Domain<D>& domain);
+  Simulation(ParticleSet<D> particles, const FluidOptions<D>& options, const Domain<D>& domain)
+      : Simulation(std::move(particles), make_fluid_model(options), domain) {}
 
   // Imposed translation of moving-boundary group `group` (a built-in BoundaryDriver).
   void set_motion(int group, ImposedMotion<D> motion);
@@ -84,7 +90,7 @@ class Simulation {
  private:
   void reorder();
   void evaluate(Real t);  // rates at the current state, t for the guards
-  void impose_motion(Real t);
+  void impose_motion(Real t, StepStage stage);
   void wrap_periodic();
   void clamp_boundary_density(std::size_t i);
   bool keeps_mdbc_density(std::size_t i) const;

@@ -43,7 +43,8 @@ void PistonWavemakerDriver<D>::enable_absorption(const ActiveAbsorption<D>& a,
 }
 
 template <int D>
-void PistonWavemakerDriver<D>::move_to(Real t, const Rates<D>& latest, ParticleSet<D>& p) {
+void PistonWavemakerDriver<D>::move_to(Real t, StepStage, const Rates<D>& latest,
+                                       ParticleSet<D>& p) {
   Real x = motion_->displacement(t);
   Real v = motion_->velocity(t);
   Real eta_error = 0;

@@ -76,7 +76,7 @@ class PistonWavemakerDriver : public BoundaryDriver<D> {
   void follow_wall_ghosts(const PaddleWallGhosts<D>& g) { wall_ghosts_ = g; }
 
   // Throws SphError when the absorption gauge finds no water or |X_c| exceeds max_correction.
-  void move_to(Real t, const Rates<D>& latest, ParticleSet<D>& p) override;
+  void move_to(Real t, StepStage stage, const Rates<D>& latest, ParticleSet<D>& p) override;
 
   const std::vector<PaddleSample<D>>& record() const { return record_; }
   // CSV with a header: time_s, X_m, velocity_m_s, force_time_s, then the force components:

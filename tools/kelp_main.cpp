@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "app/fluid_run.hpp"
+#include "app/stem_run.hpp"
 #include "casefile/parser.hpp"
 #include "io/run_output.hpp"
-#include "tools/run_driver.hpp"
-#include "tools/sph_driver.hpp"
 #include "tools/wave_report.hpp"
 
 namespace {
@@ -22,6 +22,7 @@ constexpr int kExitUsage = 1;
 constexpr int kExitCase = 2;
 constexpr int kExitRunFailed = 3;
 constexpr int kExitOutput = 4;
+constexpr int kExitSignalBase = 128;  // interrupted by signal s: 128 + s (130 SIGINT, 143 SIGTERM)
 
 const char* kUsage =
     "usage:\n"
@@ -34,7 +35,8 @@ const char* kUsage =
     "  kelp --help | --version\n"
     "--set overrides any case value, e.g. --set stem.segments=40 --set fluid.dp=0.005\n"
     "--threads N: OpenMP threads of the fluid (default: OMP_NUM_THREADS)\n"
-    "(keys: docs/FORMAT.md). Exit codes: 0 ok, 1 usage, 2 bad case, 3 run failed, 4 output.\n";
+    "(keys: docs/FORMAT.md). Exit codes: 0 ok, 1 usage, 2 bad case, 3 run failed, 4 output,\n"
+    "128 + N stopped by signal N (130 SIGINT, 143 SIGTERM; output complete up to then).\n";
 
 struct Args {
   std::string command, case_file, out_dir, run_dir;
@@ -199,8 +201,14 @@ int main(int argc, char** argv) {
     options.progress = args.quiet ? nullptr : &std::cout;
     if (args.threads > 0)
       kelp::app::set_threads(args.threads);
+    kelp::app::install_stop_handlers();
     const kelp::app::RunSummary summary =
         spec.fluid ? kelp::app::run_fluid_case(spec, options) : kelp::app::run_case(spec, options);
+    if (summary.status == kelp::app::RunStatus::Interrupted) {
+      std::cerr << "kelp: " << summary.diagnosis << " at t = " << summary.end_time
+                << " s; the output up to then is complete (status \"interrupted\")\n";
+      return kExitSignalBase + summary.signal;
+    }
     if (summary.status != kelp::app::RunStatus::Completed) {
       if (args.quiet)
         std::cerr << "kelp: run failed: " << summary.diagnosis << "\n";

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "app/fluid_run.hpp"
 #include "casefile/parser.hpp"
 #include "coupling/boundary_pressure.hpp"
 #include "coupling/stem_tank.hpp"
@@ -19,7 +20,6 @@
 #include "tests/casefile/case_text.hpp"
 #include "tests/casefile/coupled_tank_case.hpp"
 #include "tests/coupling/mean_force.hpp"
-#include "tools/sph_driver.hpp"
 
 namespace kelp::coupling {
 namespace {

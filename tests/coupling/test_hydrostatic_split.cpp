@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include "app/fluid_run.hpp"
 #include "casefile/parser.hpp"
 #include "coupling/hydrostatic_split.hpp"
 #include "coupling/stem_tank.hpp"
@@ -18,7 +19,6 @@
 #include "tests/casefile/case_text.hpp"
 #include "tests/casefile/coupled_tank_case.hpp"
 #include "tests/coupling/mean_force.hpp"
-#include "tools/sph_driver.hpp"
 
 namespace kelp::coupling {
 namespace {

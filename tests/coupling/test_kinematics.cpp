@@ -147,10 +147,10 @@ TEST(StemDriver, PlacesParticlesRigidlyInABentMovingChain) {
   for (std::size_t k = 0; k < order.size(); ++k)
     order[k] = order.size() - 1 - k;
   p.permute(order);
-  StemDriver driver(chain, g, first, 1, sph::TimeScheme::Verlet);
+  StemDriver driver(chain, g, first, 1);
   sph::Rates<3> rates;
   rates.acc.assign(p.size(), sph::Vec<3>::Zero());
-  driver.move_to(0.2, rates, p);  // Verlet: every call advances the chain
+  driver.move_to(0.2, sph::StepStage::Whole, rates, p);  // Verlet: every call advances the chain
 
   const mb::ChainState s = chain->state();
   double max_bend = 0.0;
@@ -201,8 +201,8 @@ TEST(StemDriver, SumsForceAndTorqueOfASyntheticField) {
   rates.acc.resize(p.size());
   for (std::size_t i = 0; i < p.size(); ++i)
     rates.acc[i] = a0;
-  StemDriver driver(chain, g, first, 3, sph::TimeScheme::Verlet);
-  driver.move_to(1e-6, rates, p);
+  StemDriver driver(chain, g, first, 3);
+  driver.move_to(1e-6, sph::StepStage::Whole, rates, p);
   const double radius = 0.5 * g.diameter, L = model.rod.length;
   const Eigen::Vector3d f_exact = kRho0 * kPi * radius * radius * L * a0;
   const auto& rec = driver.records().at(0);
@@ -224,7 +224,7 @@ TEST(StemDriver, SumsForceAndTorqueOfASyntheticField) {
     expect[q.segment].force += f;
     expect[q.segment].torque += (p.pos[i] - s.position[q.segment]).cross(f);
   }
-  driver.move_to(2e-6, rates, p);
+  driver.move_to(2e-6, sph::StepStage::Whole, rates, p);
   for (int j = 0; j < model.size(); ++j) {
     EXPECT_LT((driver.last_wrenches()[j].force - expect[j].force).norm(),
               1e-12 * expect[j].force.norm());

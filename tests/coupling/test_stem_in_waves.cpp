@@ -38,11 +38,11 @@
 
 #include <gtest/gtest.h>
 
+#include "app/fluid_run.hpp"
+#include "app/stem_run.hpp"
 #include "casefile/parser.hpp"
 #include "hydro/wave_analysis.hpp"
 #include "hydro/wave_theory.hpp"
-#include "tools/run_driver.hpp"
-#include "tools/sph_driver.hpp"
 
 namespace kelp::coupling {
 namespace {

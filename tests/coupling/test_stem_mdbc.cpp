@@ -41,12 +41,12 @@ TEST(StemMdbc, GhostNodesMirrorAcrossTheSurfaceOfTheBentStem) {
   const StemGeometry g = make_stem_geometry(model, opt);
   sph::ParticleSet<3> p;
   const std::int64_t first = add_stem_particles(p, g, s0, 1, kRho0);
-  StemDriver driver(chain, g, first, 1, sph::TimeScheme::Verlet);
+  StemDriver driver(chain, g, first, 1);
   const std::size_t given = driver.enable_mdbc_ghosts(std::numeric_limits<double>::infinity(), p);
   EXPECT_EQ(given, g.particles.size());
   sph::Rates<3> rates;
   rates.acc.assign(p.size(), sph::Vec<3>::Zero());
-  driver.move_to(0.2, rates, p);
+  driver.move_to(0.2, sph::StepStage::Whole, rates, p);
   const mb::ChainState s = chain->state();
   ASSERT_GT((chain->tip() - Eigen::Vector3d(0, 0, model.rod.length)).norm(), 0.01)
       << "the chain should be visibly bent";

@@ -51,7 +51,7 @@ TEST(FlumeAbsorption, CaseFileOptions) {
   const Scene<2> scene = build_scene<2>(*spec.fluid);
   ASSERT_TRUE(scene.absorption.has_value());
   const ActiveAbsorption<2>& a = *scene.absorption;
-  const Real h = make_fluid_model(scene.options).h;
+  const Real h = scene.model.h;
   EXPECT_DOUBLE_EQ(a.face_x, 0.0);
   EXPECT_DOUBLE_EQ(a.depth, 0.35);
   EXPECT_DOUBLE_EQ(a.still_level, 0.35);
@@ -86,7 +86,7 @@ ClosedRun run_closed(const std::string& absorption, Real t_end) {
   const casefile::CaseSpec spec =
       casefile::parse_case_string(closed_flume_xml(absorption), "closed.xml");
   Scene<2> scene = build_scene<2>(*spec.fluid);
-  Simulation<2> sim(std::move(scene.particles), scene.options, scene.domain);
+  Simulation<2> sim(std::move(scene.particles), scene.model, scene.domain);
   auto paddle =
       std::make_shared<PistonWavemakerDriver<2>>(scene.paddle_group, scene.paddle_motion, 0.0);
   if (scene.absorption)

@@ -118,7 +118,7 @@ TEST(FlumeMdbcXml, PaddleGhostsMirrorAcrossTheFrontFace) {
 TEST(FlumeMdbcXml, GhostNodesFollowTheMovingPaddle) {
   Scene<2> scene = scene_of(kMovingFlume);
   ASSERT_TRUE(scene.paddle_motion);
-  Simulation<2> sim(std::move(scene.particles), scene.options, scene.domain);
+  Simulation<2> sim(std::move(scene.particles), scene.model, scene.domain);
   auto paddle = std::make_shared<PistonWavemakerDriver<2>>(scene.paddle_group, scene.paddle_motion,
                                                            scene.paddle_record_interval);
   ASSERT_TRUE(scene.paddle_wall_ghosts);
@@ -181,7 +181,7 @@ RestThrust paddle_at_rest(const std::string& boundary) {
       scene.particles.group[i] = kBedUnderPaddle;
     }
   }
-  Simulation<2> sim(std::move(scene.particles), scene.options, scene.domain);
+  Simulation<2> sim(std::move(scene.particles), scene.model, scene.domain);
   auto paddle = std::make_shared<PistonWavemakerDriver<2>>(scene.paddle_group,
                                                            std::make_shared<Still>(), 0.0);
   sim.add_driver(paddle);

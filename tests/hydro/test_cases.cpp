@@ -17,9 +17,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "app/stem_run.hpp"
 #include "casefile/parser.hpp"
 #include "elastica.hpp"
-#include "tools/run_driver.hpp"
 
 namespace kc = kelp::casefile;
 namespace ka = kelp::app;

@@ -80,7 +80,7 @@ TEST(Scene, DamBreak3dXmlEqualsTheProgrammaticBenchBuild) {
     ASSERT_EQ(q.id[i], p.id[i]) << i;
   }
   // The options of the benchmark case and the bench's domain.
-  const FluidOptions<3>& o = scene.options;
+  const FluidOptions<3>& o = scene.model.opt;
   EXPECT_EQ(o.kernel, Kernel::CubicSpline);
   EXPECT_EQ(o.scheme, TimeScheme::Verlet);
   EXPECT_EQ(o.diffusion, DensityDiffusion::Fourtakas);
@@ -97,8 +97,8 @@ TEST(Scene, DamBreak3dXmlEqualsTheProgrammaticBenchBuild) {
 
 TEST(Scene, HydrostaticDensityInTheWaterAndTheWallsBesideIt) {
   const Scene<2> scene = build_scene<2>(tank2d());
-  const FluidModel<2> model = make_fluid_model(scene.options);
-  EXPECT_DOUBLE_EQ(scene.options.h_swl, 0.2);  // automatic: the fluid height at t = 0
+  const FluidModel<2>& model = scene.model;
+  EXPECT_DOUBLE_EQ(scene.model.opt.h_swl, 0.2);  // automatic: the fluid height at t = 0
   EXPECT_NEAR(model.c0, 20 * std::sqrt(9.81 * 0.2), 1e-12);
   const ParticleSet<2>& p = scene.particles;
   int walls_hydrostatic = 0;

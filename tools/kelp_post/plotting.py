@@ -4,6 +4,7 @@ Agg canvas (no pyplot, no display needed)."""
 from pathlib import Path
 
 import matplotlib
+import matplotlib.ticker
 from matplotlib.figure import Figure
 
 from . import posture as posture_mod
@@ -40,6 +41,11 @@ def save(fig, out_dir, basename, pdf=False):
 def _title(ax, text):
     if text:
         ax.set_title(text, loc="left")
+
+
+def _tick_text(value, _position):
+    """A tick label with three significant digits ("0.0012", "-3.5e-05", "0")."""
+    return "0" if value == 0 else f"{value:.3g}"
 
 
 def _legend_above(ax, title=""):
@@ -83,6 +89,9 @@ def plot_series(time, series, panels, reference=None, title=""):
                 tr, yr = reference[key]
                 ax.plot(tr, yr, "--", color=REF_COLOUR, lw=1.0, label="reference")
             ax.set_ylabel(f"{label}\n[{unit}]")
+            # Tick labels carry their own magnitude: no axis multiplier above the panel,
+            # where the legend sits.
+            ax.yaxis.set_major_formatter(matplotlib.ticker.FuncFormatter(_tick_text))
         axes[-1, 0].set_xlabel("time [s]")
         if reference and panels[0][0] not in reference:  # keep "reference" in the legend
             axes[0, 0].plot([], [], "--", color=REF_COLOUR, lw=1.0, label="reference")

@@ -1,26 +1,19 @@
-// The run driver: scene assembly, the time loop, output and failure diagnosis.
-#include "tools/run_driver.hpp"
+// A case's stem as a running chain (app/stem_chain.hpp).
+#include "app/stem_chain.hpp"
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <iomanip>
 #include <memory>
 #include <ostream>
 #include <sstream>
 
 #include "casefile/parser.hpp"
-#include "hydro/flow_field.hpp"
 #include "hydro/morison_load.hpp"
 #include "hydro/wave_theory.hpp"
-#include "io/run_output.hpp"
-#include "multibody/chain_system.hpp"
 
 namespace kelp::app {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 mb::ChainOptions chain_options(const casefile::SolverSpec& solver) {
   mb::ChainOptions o;
@@ -31,8 +24,8 @@ mb::ChainOptions chain_options(const casefile::SolverSpec& solver) {
   return o;
 }
 
-// The prescribed flow of a case's <hydrodynamics>. Throws casefile::CaseError for a velocity
-// record that cannot be read or does not cover the run.
+}  // namespace
+
 std::shared_ptr<const hydro::FlowField> make_flow(const casefile::CaseSpec& spec) {
   const casefile::HydrodynamicsSpec& h = *spec.hydrodynamics;
   if (h.waves) {
@@ -78,22 +71,6 @@ std::shared_ptr<const hydro::FlowField> make_flow(const casefile::CaseSpec& spec
     throw casefile::CaseError(where + e.what());
   }
 }
-
-void print_progress(std::ostream& out, double t, double end, double wall) {
-  const double eta = t > 0.0 ? wall * (end - t) / t : 0.0;
-  out << std::fixed << std::setprecision(4) << "  t = " << t << " / " << end << " s   wall "
-      << std::setprecision(1) << wall << " s   ETA " << eta << " s\n"
-      << std::defaultfloat << std::flush;
-}
-
-void print_relaxation(std::ostream& out, double t, double motion, double tolerance, double wall) {
-  out << std::fixed << std::setprecision(4) << "  t = " << t << " s   motion " << std::scientific
-      << std::setprecision(2) << motion << " (converged below " << tolerance << ")   wall "
-      << std::fixed << std::setprecision(1) << wall << " s\n"
-      << std::defaultfloat << std::flush;
-}
-
-}  // namespace
 
 StemChain build_stem_chain(const casefile::CaseSpec& spec, const casefile::StemCaseSpec& stem,
                            const std::shared_ptr<const hydro::FlowField>& flow,
@@ -216,115 +193,6 @@ std::string non_finite_state(const StemChain& stem, double t) {
     }
   }
   return {};
-}
-
-RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
-  const auto wall_start = Clock::now();
-  auto wall = [&] { return std::chrono::duration<double>(Clock::now() - wall_start).count(); };
-  std::ostream* log = options.progress;
-  const bool is_static = spec.run.mode == casefile::RunSpec::Mode::Static;
-
-  RunSummary summary;
-  std::vector<StemChain> stems;
-  std::vector<io::StemOutputInfo> infos;
-  const std::shared_ptr<const hydro::FlowField> flow =
-      spec.hydrodynamics ? make_flow(spec) : nullptr;
-  for (const casefile::StemCaseSpec& stem : spec.stems) {
-    stems.push_back(build_stem_chain(spec, stem, flow));
-    infos.push_back(stem_output_info(stem));
-  }
-
-  io::RunOutput output(options.output_dir, spec.name, infos);
-  auto write = [&](double t) {
-    std::vector<io::StemFrame> frames;
-    for (const StemChain& s : stems)
-      frames.push_back(stem_frame(*s.chain));
-    output.write_frame(t, frames);
-    ++summary.frames;
-  };
-  if (log) {
-    *log << "kelp: case '" << spec.name << "' (" << spec.file << "), "
-         << (is_static ? "static equilibrium by dynamic relaxation" : "dynamic") << ", "
-         << stems.size() << " stem(s), end time " << spec.run.end_time << " s\n";
-  }
-  write(0.0);
-
-  double t = 0.0;
-  double last_print = -1.0;
-  int step = 0;
-  try {
-    while (t < spec.run.end_time * (1.0 - 1e-12)) {
-      ++step;
-      const double next = std::min(spec.run.end_time, step * spec.run.output_interval);
-      for (StemChain& s : stems)
-        s.chain->advance_to(next);
-      t = next;
-      for (const StemChain& s : stems) {
-        const std::string bad = non_finite_state(s, t);
-        if (!bad.empty())
-          throw mb::IntegrationError(bad, t, 0);
-      }
-      write(t);
-      const bool print = log && wall() - last_print >= 1.0;
-      if (print)
-        last_print = wall();
-      if (is_static) {
-        double worst = 0.0;
-        for (const StemChain& s : stems)
-          worst = std::max(worst, s.chain->motion_measure());
-        if (print)
-          print_relaxation(*log, t, worst, spec.run.static_tolerance, wall());
-        if (worst < spec.run.static_tolerance) {
-          summary.static_converged = true;
-          break;
-        }
-      } else if (print) {
-        print_progress(*log, t, spec.run.end_time, wall());
-      }
-    }
-    if (is_static && !summary.static_converged) {
-      double worst = 0.0;
-      for (const StemChain& s : stems)
-        worst = std::max(worst, s.chain->motion_measure());
-      std::ostringstream m;
-      m << "static run did not reach equilibrium by end_time = " << spec.run.end_time
-        << " s: motion measure " << worst << " > tolerance " << spec.run.static_tolerance
-        << ". Raise <run end_time>, or check that the loads admit an equilibrium.";
-      summary.status = RunStatus::Failed;
-      summary.diagnosis = m.str();
-    }
-  } catch (const mb::IntegrationError& e) {
-    summary.status = RunStatus::Failed;
-    summary.diagnosis = e.what();
-  } catch (const std::invalid_argument& e) {
-    summary.status = RunStatus::Failed;
-    summary.diagnosis = e.what();
-  }
-
-  summary.end_time = t;
-  for (const StemChain& s : stems)
-    summary.stems.push_back(stem_summary(s));
-  output.set_status(summary.status == RunStatus::Completed ? "completed"
-                                                           : "failed: " + summary.diagnosis);
-  output.close();
-  summary.wall_seconds = wall();
-
-  if (log) {
-    if (summary.status == RunStatus::Completed) {
-      *log << std::setprecision(6) << "kelp: completed at t = " << t << " s"
-           << (is_static ? " (static equilibrium reached)" : "") << " in " << std::setprecision(3)
-           << summary.wall_seconds << " s wall, " << summary.frames << " frames\n";
-    } else {
-      *log << std::setprecision(6) << "kelp: FAILED after the last complete output (t = " << t
-           << " s): " << summary.diagnosis << "\n"
-           << "kelp: the output up to t = " << t << " s is complete and readable.\n";
-    }
-    for (const StemSummary& st : summary.stems)
-      print_stem_summary(*log, st);
-    *log << "kelp: results in " << options.output_dir
-         << "/ (results.h5, results.xmf, <stem>_tip.csv)\n";
-  }
-  return summary;
 }
 
 }  // namespace kelp::app

@@ -1,51 +1,22 @@
-// The run driver: turns a validated CaseSpec into a scene (one IDA-integrated chain per stem
-// with only the loads the case declares), runs it in dynamic or static (dynamic-relaxation)
-// mode, writes the output at every output time and diagnoses failures. The time loop of a
-// run lives here, readable in one place.
+// A case's stem as a running chain: the one place that turns a <stem> of a CaseSpec into an
+// mb::ChainSystem with exactly the loads its case declares, for a stem-only run (app/stem_run)
+// and for a stem coupled to a fluid (app/fluid_scene); and the stem's output frame and summary.
 #pragma once
 
 #include <functional>
 #include <iosfwd>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include <Eigen/Core>
 
+#include "app/run_loop.hpp"
 #include "casefile/case_spec.hpp"
 #include "hydro/flow_field.hpp"
 #include "io/run_output.hpp"
 #include "multibody/chain_system.hpp"
 
 namespace kelp::app {
-
-enum class RunStatus { Completed, Failed };
-
-struct StemSummary {
-  std::string name;
-  Eigen::Vector3d tip = Eigen::Vector3d::Zero();               // final tip position [m]
-  Eigen::Vector3d tip_displacement = Eigen::Vector3d::Zero();  // from the rest position [m]
-  Eigen::Vector3d base_reaction = Eigen::Vector3d::Zero();     // clamp force on the stem [N]
-  long ida_steps = 0;
-  double max_joint_gap = 0.0;  // [m]
-};
-
-struct RunSummary {
-  RunStatus status = RunStatus::Completed;
-  std::string diagnosis;  // empty when completed
-  double end_time = 0.0;  // simulated time reached [s]
-  double wall_seconds = 0.0;
-  int frames = 0;
-  bool static_converged = false;
-  std::vector<StemSummary> stems;
-};
-
-struct RunOptions {
-  std::string output_dir;
-  std::ostream* progress = nullptr;  // progress lines and summary; nullptr = silent
-};
-
-// --- Stems, shared by the multibody run and the coupled fluid run (tools/sph_driver.cpp) ---
 
 // One stem's chain with exactly the loads its case declares (gravity, buoyancy, Morison forces
 // in `flow` when not null, line and tip loads, relaxation damping in a static run), plus what
@@ -72,9 +43,8 @@ void print_stem_summary(std::ostream& out, const StemSummary& stem);
 // A message when a chain's state is not finite (a blow-up IDA did not notice), else "".
 std::string non_finite_state(const StemChain& stem, double t);
 
-// Runs the case. Solver failures do not throw: they end the run with status Failed and a
-// diagnosis, after the output written so far has been closed cleanly. Output errors
-// (kelp::io::OutputError) propagate.
-RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options);
+// The prescribed flow of a case's <hydrodynamics>. Throws casefile::CaseError for a velocity
+// record that cannot be read or does not cover the run.
+std::shared_ptr<const hydro::FlowField> make_flow(const casefile::CaseSpec& spec);
 
 }  // namespace kelp::app

@@ -1,13 +1,13 @@
-// The SPH fluid run driver: builds the scene of a case's <fluid> (sph/scene.hpp), runs it to
-// the end time with snapshots (io/sph_output.hpp), gauges (sph/gauges.hpp) and a progress line,
-// and diagnoses failures (sph::SphError: diagnostic snapshot, status "failed: ...").
-// `kelp info` figures come from here too.
+// An SPH fluid case as a RunScene: the assembled scene (app/fluid_scene.hpp) in an
+// sph::Simulation with the flume's paddle and damping zones and the stems' drivers, its
+// snapshots (fluid.h5 / fluid.xmf), gauges after every step, paddle.csv, and the coupled
+// stems' output (results.h5, <stem>_tip.csv, <stem>_coupling.csv); plus `kelp info`.
 #pragma once
 
 #include <iosfwd>
 
+#include "app/run_loop.hpp"
 #include "casefile/case_spec.hpp"
-#include "tools/run_driver.hpp"
 
 namespace kelp::app {
 

@@ -1,0 +1,393 @@
+// An SPH fluid case as a RunScene (app/fluid_run.hpp).
+#include "app/fluid_run.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <iomanip>
+#include <memory>
+#include <ostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/fluid_scene.hpp"
+#include "app/stem_chain.hpp"
+#include "casefile/parser.hpp"
+#include "io/csv_table.hpp"
+#include "io/run_output.hpp"
+#include "io/sph_output.hpp"
+#include "sph/damping_zone.hpp"
+#include "sph/gauges.hpp"
+#include "sph/guards.hpp"
+#include "sph/simulation.hpp"
+#include "sph/wavemaker_driver.hpp"
+
+namespace kelp::app {
+
+namespace {
+
+constexpr double kMiB = 1024.0 * 1024.0;
+
+// The written particles (all, or fluid only) in id order, and the snapshot of a state.
+template <int D>
+struct FrameMaker {
+  std::vector<std::int64_t> ids;  // written ids, ascending
+  std::vector<long> index_of_id;  // id -> row in the frame, -1 when not written
+
+  FrameMaker(const sph::ParticleSet<D>& p, bool boundaries) {
+    index_of_id.assign(p.size(), -1);
+    std::vector<bool> keep(p.size(), false);
+    for (std::size_t i = 0; i < p.size(); ++i)
+      keep[static_cast<std::size_t>(p.id[i])] = boundaries || sph::is_fluid(p.kind[i]);
+    for (std::size_t id = 0; id < p.size(); ++id) {
+      if (keep[id]) {
+        index_of_id[id] = static_cast<long>(ids.size());
+        ids.push_back(static_cast<std::int64_t>(id));
+      }
+    }
+  }
+
+  io::SphOutputInfo info(const sph::ParticleSet<D>& p) const {
+    io::SphOutputInfo out;
+    out.dimension = D;
+    out.id = ids;
+    out.kind.assign(ids.size(), 0);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const long row = index_of_id[static_cast<std::size_t>(p.id[i])];
+      if (row >= 0)
+        out.kind[static_cast<std::size_t>(row)] = static_cast<std::uint8_t>(p.kind[i]);
+    }
+    return out;
+  }
+
+  io::SphFrame frame(const sph::Simulation<D>& sim) const {
+    const sph::ParticleSet<D>& p = sim.particles();
+    const std::vector<sph::Real> press = sim.pressures();
+    io::SphFrame f;
+    const std::size_t n = ids.size();
+    f.position.assign(3 * n, 0.0);
+    f.velocity.assign(3 * n, 0.0);
+    f.density.assign(n, 0.0);
+    f.pressure.assign(n, 0.0);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const long row = index_of_id[static_cast<std::size_t>(p.id[i])];
+      if (row < 0)
+        continue;
+      const auto r = static_cast<std::size_t>(row);
+      const Eigen::Vector3d x = sph::to_world<D>(p.pos[i]);
+      const Eigen::Vector3d v = sph::to_world<D>(p.vel[i]);
+      for (int k = 0; k < 3; ++k) {
+        f.position[3 * r + static_cast<std::size_t>(k)] = x[k];
+        f.velocity[3 * r + static_cast<std::size_t>(k)] = v[k];
+      }
+      f.density[r] = p.rho[i];
+      f.pressure[r] = press[i];
+    }
+    return f;
+  }
+};
+
+// The columns of <stem>_coupling.csv (docs/OUTPUT.md), one row per chain advance.
+const std::vector<std::string> kCouplingColumns = {
+    "time_s",     "dt_s",         "Fx_N",         "Fy_N",         "Fz_N",       "Mx_base_Nm",
+    "My_base_Nm", "Mz_base_Nm",   "power_W",      "work_J",       "Rx_clamp_N", "Ry_clamp_N",
+    "Rz_clamp_N", "MRx_clamp_Nm", "MRy_clamp_Nm", "MRz_clamp_Nm", "ida_steps"};
+
+std::vector<double> coupling_row(const coupling::CouplingRecord& r) {
+  return {r.time,
+          r.dt,
+          r.force.x(),
+          r.force.y(),
+          r.force.z(),
+          r.moment.x(),
+          r.moment.y(),
+          r.moment.z(),
+          r.power,
+          r.work,
+          r.base_force.x(),
+          r.base_force.y(),
+          r.base_force.z(),
+          r.base_moment.x(),
+          r.base_moment.y(),
+          r.base_moment.z(),
+          static_cast<double>(r.ida_steps)};
+}
+
+// Runs after every fluid step: samples the due gauges and passes the step to the progress line.
+template <int D>
+class AfterStep : public sph::StepModifier<D> {
+ public:
+  AfterStep(sph::GaugeRecorder<D>& gauges, const RunScene& scene)
+      : gauges_(gauges), scene_(scene) {}
+  void after_step(sph::Real t_new, sph::Real /*dt*/, sph::ParticleSet<D>& p) override {
+    gauges_.record(t_new, p);
+    if (progress)
+      progress->step(t_new, scene_);
+  }
+  Progress* progress = nullptr;  // set during an advance
+
+ private:
+  sph::GaugeRecorder<D>& gauges_;
+  const RunScene& scene_;
+};
+
+template <int D>
+class FluidScene : public RunScene {
+ public:
+  FluidScene(const casefile::CaseSpec& spec, const RunOptions& options)
+      : spec_(spec), options_(options), assembly_(assemble_fluid<D>(spec)) {
+    sph::Scene<D>& scene = assembly_.scene;
+    const sph::FluidSceneSpec& fs = *spec.fluid;
+    try {
+      sim_ = std::make_unique<sph::Simulation<D>>(std::move(scene.particles), scene.model,
+                                                  scene.domain);
+    } catch (const std::invalid_argument& e) {
+      throw casefile::CaseError(fs.file + ":" + std::to_string(fs.domain_line) +
+                                ": <domain>: " + e.what());
+    }
+    if constexpr (D == 3) {
+      for (const CaseStem& c : assembly_.stems)
+        sim_->add_driver(c.driver);
+    }
+    // Wave flume: the piston paddle (paddle.csv) and the damping zones.
+    if (scene.paddle_motion) {
+      paddle_ = std::make_shared<sph::PistonWavemakerDriver<D>>(
+          scene.paddle_group, scene.paddle_motion, scene.paddle_record_interval);
+      if (scene.absorption)
+        paddle_->enable_absorption(*scene.absorption, sim_->model(), sim_->domain());
+      if (scene.paddle_wall_ghosts)
+        paddle_->follow_wall_ghosts(*scene.paddle_wall_ghosts);
+      sim_->add_driver(paddle_);
+    }
+    for (const sph::DampingZoneSpec& z : scene.damping_zones)
+      sim_->add_modifier(std::make_shared<sph::DampingZone<D>>(z));
+
+    const sph::FluidModel<D>& model = sim_->model();
+    frames_ = std::make_unique<FrameMaker<D>>(sim_->particles(), fs.output.boundary_particles);
+    io::SphOutputInfo info = frames_->info(sim_->particles());
+    info.attributes = {{"dp", model.opt.dp},       {"h", model.h},
+                       {"c0", model.c0},           {"rho0", model.opt.rho0},
+                       {"gamma", model.opt.gamma}, {"h_swl", model.opt.h_swl},
+                       {"cfl", model.opt.cfl}};
+    info.text_attributes = {{"kernel", sph::to_string(model.opt.kernel)},
+                            {"scheme", sph::to_string(model.opt.scheme)},
+                            {"viscosity", sph::to_string(model.opt.viscosity)},
+                            {"turbulence", sph::to_string(model.opt.turbulence)},
+                            {"diffusion", sph::to_string(model.opt.diffusion)},
+                            {"case_file", spec.file}};
+    output_ = std::make_unique<io::SphOutput>(options.output_dir, spec.name, info);
+    try {
+      gauges_ = std::make_unique<sph::GaugeRecorder<D>>(options.output_dir, scene.gauges, model,
+                                                        sim_->domain());
+    } catch (const sph::GaugeOutputError& e) {
+      throw io::OutputError(e.what());
+    }
+    // Coupled stems: results.h5 / <stem>_tip.csv (io/RunOutput) and <stem>_coupling.csv.
+    if (!assembly_.stems.empty()) {
+      std::vector<io::StemOutputInfo> infos;
+      for (const casefile::StemCaseSpec& stem : spec.stems)
+        infos.push_back(stem_output_info(stem));
+      stem_output_ = std::make_unique<io::RunOutput>(options.output_dir, spec.name, infos);
+      for (const CaseStem& c : assembly_.stems) {
+        coupling_csv_.push_back(std::make_unique<io::CsvTable>(
+            options.output_dir + "/" + c.stem.name + "_coupling.csv", kCouplingColumns));
+        written_records_.push_back(0);
+      }
+    }
+    after_step_ = std::make_shared<AfterStep<D>>(*gauges_, *this);
+    sim_->add_modifier(after_step_);
+    record_gauges(0.0);
+  }
+
+  void print_header(std::ostream& log) const {
+    const sph::FluidModel<D>& model = sim_->model();
+    log << "kelp: case '" << spec_.name << "' (" << spec_.file << "), SPH fluid " << D << "D, "
+        << sim_->particles().size() << " particles ("
+        << sim_->particles().count(sph::ParticleKind::Fluid) << " fluid), h = " << model.h
+        << " m, c0 = " << model.c0 << " m/s, end time " << spec_.run.end_time
+        << " s, snapshots every " << interval() << " s, " << omp_get_max_threads()
+        << " thread(s)\n";
+    for (const std::string& w : assembly_.scene.wave_warnings)
+      log << "kelp: warning: <wavemaker>: " << w << "\n";
+    for (const CaseStem& c : assembly_.stems) {
+      log << "  stem '" << c.stem.name << "' coupled: " << c.parts.geometry.particles.size()
+          << " particles (envelope " << c.parts.geometry.diameter << " m, section "
+          << c.parts.geometry.section_area() << " m^2), " << c.fluid_removed
+          << " fluid particles carved\n";
+    }
+    for (const std::string& w : coupled_stem_warnings(spec_))
+      log << "kelp: warning: " << w << "\n";
+    log << std::flush;
+  }
+
+  double interval() const {
+    const sph::FluidSceneSpec& fs = *spec_.fluid;
+    return fs.output.interval ? *fs.output.interval : spec_.run.output_interval;
+  }
+
+  double time() const override { return sim_->time(); }
+
+  void advance_to(double t, Progress& progress) override {
+    after_step_->progress = &progress;
+    try {
+      sim_->advance_to(t);
+    } catch (const sph::SphError& e) {
+      after_step_->progress = nullptr;
+      throw RunFailure(e.what());
+    } catch (const mb::IntegrationError& e) {
+      after_step_->progress = nullptr;
+      throw RunFailure(std::string("coupled stem: ") + e.what());
+    } catch (const sph::GaugeOutputError& e) {
+      after_step_->progress = nullptr;
+      throw io::OutputError(e.what());
+    } catch (...) {
+      after_step_->progress = nullptr;
+      throw;
+    }
+    after_step_->progress = nullptr;
+  }
+
+  void write_frame() override {
+    output_->write_frame(sim_->time(), frames_->frame(*sim_));
+    if (!stem_output_)
+      return;
+    std::vector<io::StemFrame> stem_frames;
+    for (std::size_t k = 0; k < assembly_.stems.size(); ++k) {
+      const CaseStem& c = assembly_.stems[k];
+      stem_frames.push_back(stem_frame(*c.stem.chain));
+      const auto& records = c.driver->records();
+      for (; written_records_[k] < records.size(); ++written_records_[k])
+        coupling_csv_[k]->row(coupling_row(records[written_records_[k]]));
+      coupling_csv_[k]->flush();
+    }
+    stem_output_->write_frame(sim_->time(), stem_frames);
+    for (const CaseStem& c : assembly_.stems) {
+      const std::string bad = non_finite_state(c.stem, sim_->time());
+      if (!bad.empty())
+        throw RunFailure("coupled stem: " + bad);
+    }
+  }
+
+  std::string progress_detail() const override {
+    std::ostringstream o;
+    o << std::scientific << std::setprecision(2) << "   dt " << sim_->last_dt().dt << " s"
+      << std::defaultfloat << "   step " << sim_->steps() << std::setprecision(4);
+    for (const CaseStem& c : assembly_.stems) {
+      const Eigen::Vector3d tip = c.stem.chain->tip();
+      const Eigen::Vector3d f = c.driver->last_force();
+      o << "   " << c.stem.name << ": tip (" << tip.x() << ", " << tip.y() << ", " << tip.z()
+        << ") m, F (" << f.x() << ", " << f.y() << ", " << f.z() << ") N";
+    }
+    return o.str();
+  }
+
+  void write_failure_state(const std::string& diagnosis) override {
+    output_->write_diagnostic(sim_->time(), frames_->frame(*sim_), diagnosis);
+  }
+
+  void close(const std::string& status) override {
+    if (paddle_) {
+      try {
+        paddle_->write_csv(options_.output_dir + "/paddle.csv");
+      } catch (const std::runtime_error& e) {
+        throw io::OutputError(e.what());
+      }
+    }
+    output_->set_status(status);
+    output_->close();
+    if (stem_output_) {
+      stem_output_->set_status(status);
+      stem_output_->close();
+    }
+  }
+
+  void summarise(RunSummary& summary) const override {
+    for (const CaseStem& c : assembly_.stems)
+      summary.stems.push_back(stem_summary(c.stem));
+  }
+
+  void print_summary(std::ostream& log, const RunSummary& s) const override {
+    const double steps = static_cast<double>(sim_->steps());
+    const double steps_per_s = s.wall_seconds > 0 ? steps / s.wall_seconds : 0;
+    const double n = static_cast<double>(sim_->particles().size());
+    if (s.status == RunStatus::Completed) {
+      log << std::setprecision(6) << "kelp: completed at t = " << s.end_time << " s in "
+          << std::setprecision(3) << s.wall_seconds << " s wall, " << sim_->steps() << " steps ("
+          << steps_per_s << " steps/s, " << n * steps_per_s << " particle-steps/s), " << s.frames
+          << " snapshots, peak memory " << std::setprecision(4) << peak_memory_bytes() / kMiB
+          << " MiB\n";
+    } else {
+      log << "kelp: " << s.frames << " complete snapshot(s) up to t = " << s.end_time
+          << " s are kept"
+          << (s.status == RunStatus::Failed
+                  ? "; the state at the failure is in /diagnostic (fluid_diagnostic.xmf)"
+                  : "")
+          << "\n";
+    }
+    for (std::size_t k = 0; k < assembly_.stems.size(); ++k) {
+      print_stem_summary(log, s.stems[k]);
+      const coupling::StemDriver& d = *assembly_.stems[k].driver;
+      const Eigen::Vector3d f = d.last_force();
+      log << std::setprecision(6) << "    fluid force (" << f.x() << ", " << f.y() << ", " << f.z()
+          << ") N (last step), impulse (" << d.impulse().x() << ", " << d.impulse().y() << ", "
+          << d.impulse().z() << ") N s, work " << d.work() << " J; coupling "
+          << std::setprecision(3) << d.chain_seconds() + d.exchange_seconds() << " s wall (chain "
+          << d.chain_seconds() << " s)\n";
+    }
+    log << "kelp: results in " << options_.output_dir << "/ (fluid.h5, fluid.xmf";
+    for (const sph::GaugeSpec<D>& g : gauges_->gauges())
+      log << ", gauge_" << g.name << ".csv";
+    if (paddle_)
+      log << ", paddle.csv";
+    if (!assembly_.stems.empty())
+      log << ", results.h5, results.xmf";
+    for (const CaseStem& c : assembly_.stems)
+      log << ", " << c.stem.name << "_tip.csv, " << c.stem.name << "_coupling.csv";
+    log << ")\n";
+  }
+
+ private:
+  void record_gauges(double t) {
+    try {
+      gauges_->record(t, sim_->particles());
+    } catch (const sph::GaugeOutputError& e) {
+      throw io::OutputError(e.what());
+    }
+  }
+
+  const casefile::CaseSpec& spec_;
+  const RunOptions& options_;
+  FluidAssembly<D> assembly_;
+  std::unique_ptr<sph::Simulation<D>> sim_;
+  std::shared_ptr<sph::PistonWavemakerDriver<D>> paddle_;
+  std::unique_ptr<FrameMaker<D>> frames_;
+  std::unique_ptr<io::SphOutput> output_;
+  std::unique_ptr<sph::GaugeRecorder<D>> gauges_;
+  std::unique_ptr<io::RunOutput> stem_output_;
+  std::vector<std::unique_ptr<io::CsvTable>> coupling_csv_;
+  std::vector<std::size_t> written_records_;
+  std::shared_ptr<AfterStep<D>> after_step_;
+};
+
+template <int D>
+RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) {
+  FluidScene<D> scene(spec, options);
+  if (options.progress)
+    scene.print_header(*options.progress);
+  return run_loop(scene, spec.run.end_time, scene.interval(), options.progress);
+}
+
+}  // namespace
+
+RunSummary run_fluid_case(const casefile::CaseSpec& spec, const RunOptions& options) {
+  if (!spec.fluid)
+    throw casefile::CaseError(spec.file + ": the case has no <fluid> scene");
+  return spec.fluid->dimension == 2 ? run_fluid<2>(spec, options) : run_fluid<3>(spec, options);
+}
+
+void set_threads(int n) {
+  omp_set_num_threads(std::max(1, n));
+}
+
+}  // namespace kelp::app

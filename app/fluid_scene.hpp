@@ -1,0 +1,43 @@
+// A case's fluid scene assembled: the SPH scene of its <fluid> (sph/scene.hpp, the fluid model
+// compiled once there) with every <stem> of the case attached as a two-way coupled stem
+// (coupling/coupled_stem.hpp). Used by `kelp run` (app/fluid_run) and `kelp info`
+// (app/fluid_info) alike.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/stem_chain.hpp"
+#include "casefile/case_spec.hpp"
+#include "coupling/coupled_stem.hpp"
+#include "sph/scene.hpp"
+
+namespace kelp::app {
+
+// One coupled stem of a case.
+struct CaseStem {
+  StemChain stem;
+  coupling::CoupledStemParts parts;
+  std::shared_ptr<coupling::StemDriver> driver;
+  std::size_t fluid_removed = 0;
+};
+
+template <int D>
+struct FluidAssembly {
+  sph::Scene<D> scene;
+  std::vector<CaseStem> stems;  // 3D only (the parser refuses stems in a 2D fluid)
+};
+
+// Builds the case's fluid scene and attaches its stems. Throws casefile::CaseError naming the
+// file, line, element and attribute of a problem.
+template <int D>
+FluidAssembly<D> assemble_fluid(const casefile::CaseSpec& spec);
+
+// Warnings about the coupled stems of a 3D fluid case (printed by kelp run and kelp info).
+std::vector<std::string> coupled_stem_warnings(const casefile::CaseSpec& spec);
+
+// Particle group of coupled stem k.
+constexpr int kStemGroupBase = 1000;
+
+}  // namespace kelp::app

@@ -1,0 +1,161 @@
+// The run loop, the progress line and the stop signals (app/run_loop.hpp).
+#include "app/run_loop.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+namespace kelp::app {
+
+namespace {
+
+constexpr double kProgressEverySeconds = 1.0;  // [s] wall time between progress lines
+// Output times closer to the end time than this fraction of it count as the end.
+constexpr double kEndTimeFraction = 1e-12;
+
+std::atomic<int> g_stop_signal{0};
+
+extern "C" void on_stop_signal(int signal) {
+  g_stop_signal.store(signal);
+}
+
+double now_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string status_text(const RunSummary& s) {
+  switch (s.status) {
+    case RunStatus::Completed:
+      return "completed";
+    case RunStatus::Failed:
+      return "failed: " + s.diagnosis;
+    case RunStatus::Interrupted:
+      break;
+  }
+  std::ostringstream o;
+  o << std::setprecision(9) << "interrupted at t = " << s.end_time << " s by signal " << s.signal;
+  return o.str();
+}
+
+}  // namespace
+
+RunInterrupted::RunInterrupted(int signal)
+    : std::runtime_error("stopped by signal " + std::to_string(signal)), signal_(signal) {}
+
+void install_stop_handlers() {
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+}
+
+int stop_requested() {
+  return g_stop_signal.load();
+}
+
+Progress::Progress(std::ostream* log, double end_time)
+    : log_(log), end_(end_time), start_(now_seconds()) {}
+
+double Progress::wall() const {
+  return now_seconds() - start_;
+}
+
+void Progress::print(double t, const RunScene& scene) {
+  const double w = wall();
+  last_print_ = w;
+  last_t_ = t;
+  const double eta = t > 0.0 ? w * (end_ - t) / t : 0.0;
+  *log_ << std::fixed << std::setprecision(4) << "  t = " << t << " / " << end_ << " s"
+        << std::defaultfloat << scene.progress_detail() << std::fixed << std::setprecision(1)
+        << "   wall " << w << " s   ETA " << seconds_text(eta) << "\n"
+        << std::defaultfloat << std::flush;
+}
+
+void Progress::step(double t, const RunScene& scene) {
+  if (const int signal = stop_requested())
+    throw RunInterrupted(signal);
+  if (log_ != nullptr && wall() - last_print_ >= kProgressEverySeconds)
+    print(t, scene);
+}
+
+void Progress::finish(double t, const RunScene& scene) {
+  if (log_ != nullptr && last_t_ != t)
+    print(t, scene);
+}
+
+RunSummary run_loop(RunScene& scene, double end_time, double interval, std::ostream* log) {
+  RunSummary summary;
+  Progress progress(log, end_time);
+  try {
+    scene.write_frame();
+    ++summary.frames;
+    const double start = scene.time();
+    for (long k = 1; scene.time() < end_time * (1.0 - kEndTimeFraction); ++k) {
+      scene.advance_to(std::min(end_time, start + static_cast<double>(k) * interval), progress);
+      scene.write_frame();
+      ++summary.frames;
+      progress.step(scene.time(), scene);
+      if (scene.converged()) {
+        summary.static_converged = true;
+        break;
+      }
+    }
+    if (!summary.static_converged) {
+      const std::string missed = scene.end_check();
+      if (!missed.empty())
+        throw RunFailure(missed);
+    }
+    progress.finish(scene.time(), scene);
+  } catch (const RunFailure& e) {
+    summary.status = RunStatus::Failed;
+    summary.diagnosis = e.what();
+    scene.write_failure_state(summary.diagnosis);
+  } catch (const RunInterrupted& e) {
+    summary.status = RunStatus::Interrupted;
+    summary.signal = e.signal();
+    summary.diagnosis = e.what();
+  }
+  summary.end_time = scene.time();
+  scene.close(status_text(summary));
+  scene.summarise(summary);
+  summary.wall_seconds = progress.wall();
+  if (log) {
+    if (summary.status == RunStatus::Failed)
+      *log << "kelp: FAILED: " << summary.diagnosis << "\n";
+    else if (summary.status == RunStatus::Interrupted)
+      *log << "kelp: " << status_text(summary) << "; the output up to it is complete\n";
+    scene.print_summary(*log, summary);
+    *log << std::flush;
+  }
+  return summary;
+}
+
+std::string seconds_text(double s) {
+  std::ostringstream o;
+  o << std::fixed;
+  if (s < 60)
+    o << std::setprecision(1) << s << " s";
+  else if (s < 3600)
+    o << std::setprecision(1) << s / 60 << " min";
+  else
+    o << std::setprecision(2) << s / 3600 << " h";
+  return o.str();
+}
+
+double peak_memory_bytes() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("VmHWM:", 0) == 0) {
+      std::istringstream s(line.substr(6));
+      double kib = 0;
+      s >> kib;
+      return kib * 1024.0;
+    }
+  }
+  return 0;
+}
+
+}  // namespace kelp::app

@@ -1,0 +1,32 @@
+// A CSV table written row by row: a header line of column names with units, then one line of
+// numbers per row, each row flushed so that a run stopped at any point leaves complete lines.
+// The writer of every per-step CSV of a run (the coupled stems' <stem>_coupling.csv).
+#pragma once
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace kelp::io {
+
+class CsvTable {
+ public:
+  // Creates (truncates) `path` and writes the header. Throws OutputError.
+  CsvTable(std::string path, const std::vector<std::string>& columns, int precision = 10);
+  // One row of as many values as columns (integers print exactly). Throws OutputError.
+  void row(const std::vector<double>& values);
+  void flush();  // Throws OutputError.
+  const std::string& path() const { return path_; }
+
+ private:
+  struct Closer {
+    void operator()(std::FILE* f) const { std::fclose(f); }
+  };
+  std::string path_;
+  std::size_t columns_;
+  int precision_;
+  std::unique_ptr<std::FILE, Closer> file_;
+};
+
+}  // namespace kelp::io
