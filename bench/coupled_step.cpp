@@ -51,8 +51,9 @@ int main(int argc, char** argv) {
   spec.stages =
       each_stage ? coupling::StageCoupling::EachStage : coupling::StageCoupling::CorrectorOnly;
   coupling::StemTank tank = coupling::make_stem_tank(spec);
-  // KELP_BENCH_KEEP_BDF=1: one BDF history across the advances (before 15 Dec 2026) instead of
-  // restarting the chain's IDA at each advance.
+  // KELP_BENCH_KEEP_BDF=1: one BDF history across the advances
+  // (StemDriver::restart_chain_each_advance = false) instead of restarting the chain's IDA at
+  // each advance.
   if (const char* keep = std::getenv("KELP_BENCH_KEEP_BDF"))
     tank.driver->restart_chain_each_advance = std::atoi(keep) == 0;
   const auto& p = tank.sim->particles();

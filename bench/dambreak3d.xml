@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   DualSPHysics 5.4's 3D dam break (examples/main/01_DamBreak) rebuilt in kelp's XML: the speed
-  reference of issue 3. Tank 1.6 x 0.67 x 0.4 m with its origin at (0, 0, 0), walls on the
+  reference of the SPH core (bench/RESULTS.md). Tank 1.6 x 0.67 x 0.4 m with its origin at (0, 0, 0), walls on the
   bottom and the four sides (3 layers); water 0.4 x 0.67 x 0.3 m at the origin; an obstacle
   0.12 x 0.12 x 0.45 m at (0.9, 0.24, 0). dp = 0.0085 m; coefh 1, CFL 0.2, coefsound 20
   (h_swl 0.3 m), artificial viscosity alpha 0.1, Fourtakas delta 0.1, DBC, cubic spline,

@@ -84,8 +84,8 @@ struct StemGuardOptions {
   // `collapse_advances` advances falls below `collapse_ratio` times the largest mean over
   // `collapse_reference` consecutive advances before them. An unstable exchange shakes the
   // fluid at the stem, and the fluid's CFL step falls (the 1 GPa stem in waves: the force's
-  // step-to-step change grew 100x from t ~ 3.7 s, the step from 4.4e-4 to 1.1e-4 s by 4.2 s,
-  // while its IDA no longer crawled). Healthy coupled runs keep the ratio above 0.74
+  // step-to-step change grows 100x from t ~ 3.7 s, the step falls from 4.4e-4 to 1.1e-4 s by
+  // 4.2 s, while its IDA does not crawl). Healthy coupled runs keep the ratio above 0.74
   // (docs/COUPLING.md, "Time-step collapse guard"). 0 disables it.
   double collapse_ratio = 0.5;
   int collapse_advances = 100;

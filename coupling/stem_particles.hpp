@@ -43,7 +43,7 @@ struct StemParticleOptions {
   int shell_rings = 3;  // rings (Cartesian: layers of dp) kept by StemFill::Shell (>= 1)
 };
 
-// The envelope the issue asks for: max(D, 2 dp).
+// The default envelope of a coupled stem: max(D, 2 dp), at least two particles across.
 double envelope_diameter(double structural_diameter, double dp);
 
 struct StemParticle {

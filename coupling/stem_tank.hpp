@@ -1,6 +1,6 @@
 // Programmatic scene: a 3D tank of still water with one stem clamped upright at the centre of
-// the bed, two-way coupled (the hydrostatic-tank case of issue 5, used by tests/coupling and
-// bench/coupled_step.cpp until the XML front end builds it).
+// the bed, two-way coupled (the scene of xmlcases/hydrostatic_tank.xml, built in C++ for
+// tests/coupling and bench/coupled_step.cpp).
 #pragma once
 
 #include <memory>

@@ -335,7 +335,7 @@ void IdaIntegrator::initialize(double t0, const std::vector<double>& y,
     check(IDASetSuppressAlg(mem, SUNTRUE), "IDASetSuppressAlg");
     check(IDASetMaxOrd(mem, options_.max_order), "IDASetMaxOrd");
     // Keep the banded Jacobian while the BDF coefficient cj = alpha/h stays within a factor
-    // 1.9 of the one it was built with (IDA's default 0.25 rebuilt it on nearly every step of
+    // 1.9 of the one it was built with (IDA's default 0.25 rebuilds it on nearly every step of
     // a coupling-sized advance; IDA rescales the Newton correction for the cj change).
     // Measured on bench_chain_advance (N = 10, 40): 5x fewer Jacobians, 2-3x faster.
     check(IDASetDeltaCjLSetup(mem, kJacobianCjTolerance), "IDASetDeltaCjLSetup");

@@ -637,7 +637,7 @@ KELP_SPH_INLINE void gather_row(RowBuffer<D>& b, std::size_t n, const NeighbourL
 // unit m_j (so a_i += m_j F, a_j -= m_i F) and t_dj (drho_j/dt) into buffers for the scatter;
 // the row particle's sum of m_j F, its density rate and its viscous maximum max |v_ij.x_ij|/
 // (r^2 + eta^2) as reductions of the map into `row` (lane order fixed by the code, so the
-// same for any thread count; a scalar sum loop was latency-bound on the additions). Density
+// same for any thread count; a scalar sum loop is latency-bound on the additions). Density
 // diffusion acts in fluid-fluid pairs only. Returns whether a Fourtakas argument needs the
 // exact pow (fixed up by the caller).
 template <int D, bool Cubic, bool Laminar, DensityDiffusion Diff>

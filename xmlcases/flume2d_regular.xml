@@ -15,11 +15,11 @@
       bed boundary layer damps the wave more);
     what keeps the wave over the first wavelength (docs/WAVES.md, "What damps the wave"):
       coefh 1.2 (h = 1.70 dp), mDBC walls and paddle, the symplectic scheme. With coefh 1.0,
-      DBC and Verlet (before 15 Dec 2026) the wave lost 15 % of its height by 1 L.
+      DBC and Verlet the wave loses 15 % of its height by 1 L.
   Resolution: dp = 0.025 m (H/dp = 3.6, h/dp = 14; 3.8 k particles, 68 s on one core to
   14.45 s, 5 waves at every gauge): by `kelp waves`, H +1.9 % at 0.5 m, -0.5 % at 2.28 m,
   crest / trough 52.5 / -37.1 mm there (Stokes 53.2 / -36.8), u1 at (2.28, 0.175) m -9.6 %,
-  Kr 0.015 (18 Dec 2026, with the complete second-order paddle term). dp = 0.0125 m (6 min):
+  Kr 0.015. dp = 0.0125 m (6 min):
   H -1.2 % at 2.28 m, u1 -5.7 % (docs/WAVES.md, three resolutions).
   Change it with e.g. `kelp run flume2d_regular.xml --set fluid.dp=0.0175` (keep the tank's
   lo x at or below -(3 dp + 48 mm); lo, hi and depth must stay multiples of dp).

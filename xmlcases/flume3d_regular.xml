@@ -9,11 +9,10 @@
   3 x 2h = 0.26 m, so that the neighbour grid has 3 cells across the periodic axis
   (sph/wave_flume.hpp). Gauges on the centre line y = 0.15 m. coefh 1.0 (1.2 would cost 1.7 x
   the neighbours in 3D; the 3D kernel already holds ~4 x the 2D one's).
-  dp = 0.025 m: 35 280 fluid particles (h/dp = 14, H/dp = 3.6). To 14 s (18 Dec 2026, one
-  thread beside other runs, 76 min; ~55 min on 2 threads), analysed by `kelp waves`:
+  dp = 0.025 m: 35 280 fluid particles (h/dp = 14, H/dp = 3.6). To 14 s (one thread beside
+  other runs, 76 min; ~55 min on 2 threads), analysed by `kelp waves`:
   H +3.7 % at 0.5 m (5 waves), -0.9 % at 2.28 m (4 waves; 14.5 s gives 5), T within 0.2 %,
   crest / trough 52.7 / -36.5 mm at 2.28 m (Stokes 53.2 / -36.8), u1 -5.0 %, Kr 0.011.
-  With DBC and Verlet it was -8.6 % at 2.28 m.
 -->
 <kelp name="flume3d_regular" description="3D narrow periodic SPH wave flume, reference wave H 0.09 m, T 1.40 s, h 0.35 m">
   <gravity acceleration="0 0 -9.81"/>

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  Hydrostatic tank (issue 5): still water h = 0.35 m deep in a square tank 0.08 m wide (SPH,
+  Hydrostatic tank: still water h = 0.35 m deep in a square tank 0.08 m wide (SPH,
   3D), with the reference stem (L = 0.25 m, D = 0.01 m, E = 0.82 MPa, nu = 0.5, rho_s = 290
   kg/m^3, 10 segments) clamped upright at the centre of the bed and two-way coupled to the
   fluid (docs/COUPLING.md). The stem must stay upright and the fluid force on it must be

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  The reference test Sr07_T14_H09 (issue 5, /work/shared/mission/reference-study.md): regular
+  The reference test Sr07_T14_H09 of the reference study: regular
   waves H = 0.09 m, T = 1.40 s in h = 0.35 m (wavelength 2.28 m, kh = 0.96) on the reference
   stem (L = 0.25 m, D = 0.01 m, E = 0.82 MPa, nu = 0.5, rho_s = 290 kg/m^3, 5 segments at the default dp)
   clamped upright on the bed and two-way coupled to a 3D SPH fluid (docs/COUPLING.md).
@@ -57,7 +57,7 @@
     <output particles="fluid"/>
     <!-- Madsen's 2nd-order paddle term, not the default complete one: the coupling's extremes
          are validated with it; with the complete term the 1 GPa stem with 1 ms joint damping
-         trips the energy guard at 3.7 s (session 8, docs/COUPLING.md; not investigated). -->
+         trips the energy guard at 3.7 s (docs/COUPLING.md, "Not done"; not investigated). -->
     <wavemaker type="piston" wave="regular" order="2" second_order="madsen" height="0.09"
                period="1.4" ramp_periods="2" x="0" layers="3" record_interval="0.01"/>
     <damping_zone start="2.8" end="5.25" beta="10"/>

@@ -7,11 +7,11 @@
   Why these lengths (h = 0.35 m, wavelength 2.28 m):
   - paddle -> stem 0.75 m = 2.1 h: the paddle's evanescent modes decay as exp(-pi x / h), down
     to 1e-3 of their paddle value at the stem (docs/WAVES.md puts its generation gauge at
-    0.5 m, 1 %), and the wave has lost least of its height to the bed (docs/WAVES.md: the
-    height falls ~10-16 % over the first wavelength at these resolutions);
-  - beach 1.0 -> 3.25 m = 0.99 wavelength (beta 10 1/s, xi^2 profile; the 1.07-wavelength
-    beach of docs/WAVES.md gave Kr = 0.04-0.06), starting 0.25 m = 5 envelope diameters behind
-    the stem so that its wake is not damped;
+    0.5 m, 1 %), and the wave has lost least of its height along the flume (with this case's
+    DBC and artificial viscosity it decays by ~10-16 % over the first wavelength);
+  - beach 1.0 -> 3.25 m = 0.99 wavelength (beta 10 1/s, xi^2 profile), starting 0.25 m = 5
+    envelope diameters behind the stem so that its wake is not damped; against the long
+    flume's beach the wave at the stem is within 2 % in eta and 4 % in u (docs/COUPLING.md);
   - ramp 1 period (the waves are at full height at the stem from t ~ 2 s).
   The strip is 0.3 m wide (12 dp, the periodic neighbour grid needs >= 6 h = 0.26 m), periodic
   in y, the stem at its centre line y = 0.15 m; the stem gauges are beside it, 0.15 m across the
@@ -19,10 +19,10 @@
   envelope 0.05 m, added-mass filter 0.05 s and artificial viscosity (both needed for a stable
   exchange, docs/COUPLING.md), coefsound 10.
   The stem has 5 segments (2 dp = 0.05 m each, two layers of particles): with 10 (one layer
-  each) it folded after two waves and the run stopped at t = 3.4 s; with 5 it sways for the
+  each) it folds after two waves and the run stops at t = 3.4 s; with 5 it sways for the
   whole run (docs/COUPLING.md, "Stem in waves").
-  About 29 000 particles, dt ~ 4e-4 s: the 5.6 s take 11.5 min on one core (686 s, 15 Dec
-  2026; the stem's IDA 9.6 s of it since it restarts at every fluid step).
+  About 29 000 particles, dt ~ 4e-4 s: the 5.6 s take ~10 min on one core, a few seconds of
+  it in the stem's IDA, which restarts at every fluid step.
 -->
 <kelp name="stem_in_waves_short"
       description="Coarse stem in waves in a short 3D SPH flume (paddle to stem 0.75 m, 1-wavelength beach), H 0.09 m, T 1.4 s, h 0.35 m">
@@ -41,7 +41,7 @@
     <output particles="fluid"/>
     <!-- Madsen's 2nd-order paddle term, not the default complete one: the coupling's extremes
          are validated with it; with the complete term the 1 GPa stem with 1 ms joint damping
-         trips the energy guard at 3.7 s (session 8, docs/COUPLING.md; not investigated). -->
+         trips the energy guard at 3.7 s (docs/COUPLING.md, "Not done"; not investigated). -->
     <wavemaker type="piston" wave="regular" order="2" second_order="madsen" height="0.09"
                period="1.4" ramp_periods="1" x="0" layers="3" record_interval="0.01"/>
     <damping_zone start="1.0" end="3.25" beta="10"/>

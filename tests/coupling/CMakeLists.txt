@@ -15,8 +15,8 @@ target_link_libraries(test_coupling PRIVATE GTest::gtest_main kelp_coupling kelp
 target_compile_definitions(test_coupling PRIVATE KELP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_coupling TEST_FILTER "-*Validation*" PROPERTIES LABELS coupling
                      ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
-# The stem in waves ran ~21 min on one core (11 min since the IDA restart): past CTest's default
-# 1500 s limit when loaded, so a generous timeout.
+# The stem in waves runs ~11 min on one core, near CTest's default 1500 s limit when the
+# machine is loaded, so a generous timeout.
 gtest_discover_tests(test_coupling TEST_FILTER "*Validation*" TEST_SUFFIX _validation
                      PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1 TIMEOUT 5400
                      DISCOVERY_TIMEOUT 60)

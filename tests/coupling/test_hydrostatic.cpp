@@ -1,4 +1,4 @@
-// The coupled reference stem in a tank of still water (issue 5): fluid force on the stem
+// The coupled reference stem in a tank of still water: fluid force on the stem
 // against hydrostatics, the clamp's reaction, the stem staying upright, momentum exchanged
 // between fluid and stem, and the extremes of stem density and stiffness.
 //
@@ -281,7 +281,7 @@ TEST(HydrostaticTankValidation, SwingingStemsLoseEnergyToTheFluid) {
   expect_swing_decays(stiffness_case(5e4, 0));   // very soft
 }
 
-// The very light (50 kg/m^3) and very stiff (1 GPa) stems. The light one was unstable
+// The very light (50 kg/m^3) and very stiff (1 GPa) stems. The light one is unstable
 // (energy x4000 in 0.06 s) without the rotational added inertia (the segments rocking, whose
 // inertia the translational M_a does not raise): with it, it is stable even with the 5 ms
 // filter (without it, the run crawls: IDA takes ever smaller steps). The stiff one (omega_1 = 124
@@ -301,7 +301,7 @@ TEST(HydrostaticTankValidation, LightStemIsStableWithTheRotationalAddedInertia) 
 // guard does not see it (the growth is not sustained window after window); IDA instead needs
 // ever more steps in isolated advances (15 per fluid step until 0.09 s, then single advances
 // of 1 513, 1 124 and 10 432 steps while the median stays at 15-18), and without the crawl
-// guard the run ended at t = 0.132 s in an IDA convergence failure (step 3e-17 s) after
+// guard the run ends at t = 0.132 s in an IDA convergence failure (step 3e-17 s) after
 // ~250 s. The crawl guard stops it at 0.113 s (a mean of 125 steps over the last 100 fluid
 // steps), with the fluid force jumping by 4.7 N between steps and the fluid at 0.94 m/s.
 TEST(StemCrawlGuard, LightStemWithoutRotationalAddedInertiaStopsWithADiagnosis) {

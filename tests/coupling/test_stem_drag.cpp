@@ -1,4 +1,4 @@
-// Coupling consistency (issue 5): a rigid (very stiff) stem coupled two-way in a steady
+// Coupling consistency: a rigid (very stiff) stem coupled two-way in a steady
 // uniform current feels the same drag as a fixed boundary cylinder of the same particles in
 // the same flow.
 //
@@ -22,14 +22,14 @@
 // - shortened to L = 0.1 m (4 segments, the reference's 2.5 cm each) under 5 dp of water (the
 //   tip beyond the kernel's reach 2h = 3.5 dp of the surface), for cost (two runs of ~5 s), and
 //   because the reference length is not rigid at E = 1 GPa here: its first mode (with the
-//   envelope's artificial and real added mass, ~44 rad/s; a swing period of ~0.14 s was seen)
-//   lies below the drag's ~60 rad/s swing, and rung by the start-up it swung by 1-2 mm with
+//   envelope's artificial and real added mass, ~44 rad/s; it swings with a period of ~0.14 s)
+//   lies below the drag's ~60 rad/s swing, and rung by the start-up it swings by 1-2 mm with
 //   tip speeds of 2-6 cm/s, its mean drag over 0.2-0.6 s 6.4 % below the fixed cylinder's
-//   (measured at depth 0.35 m with the damping below; without it the guard stopped the run
+//   (measured at depth 0.35 m with the damping below; without it the guard stops the run
 //   at 0.34 s). At L = 0.1 m the first mode is ~270 rad/s: the stem follows the drag
 //   quasi-statically (tip ~1e-5 m = 0.1 % dp);
 // - Kelvin-Voigt damping of 1 ms (RodSpec::damping_time, c = beta k): without it the stiff
-//   stem's second bending mode (~350 Hz, omega dt ~ 0.6 at the fluid's step) grew in the
+//   stem's second bending mode (~350 Hz, omega dt ~ 0.6 at the fluid's step) grows in the
 //   explicit exchange (its force amplitude x2 per 0.05 s, the guard not tripped by 0.3 s;
 //   slower but still growing with a 0.5 s added-mass filter). With it that mode is damped
 //   (zeta = beta omega / 2 ~ 1), the first lightly (0.14); the damper carries no load at rest,

@@ -1,4 +1,4 @@
-// The coupled stem in waves at the coarse resolution (issue 5): xmlcases/stem_in_waves_short.xml
+// The coupled stem in waves at the coarse resolution: xmlcases/stem_in_waves_short.xml
 // (the reference wave H 0.09 m, T 1.4 s, h 0.35 m; the reference stem in a 5 cm envelope,
 // dp = 0.025 m, 0.75 m from the paddle) run through the fluid driver, against the wave period and
 // an independent reduced-order model of the same stem.
@@ -16,12 +16,10 @@
 // - the lag of the tip behind the velocity: from a drag-held response (in phase with u) to an
 //   inertia-held one (ahead, the force ~ du/dt): within the Morison lags for C_D from 1 to 3
 //   (Sarpkaya's range for a cylinder at the envelope's Keulegan-Carpenter number U T / D_env
-//   ~ 5), widened by 0.03 T (the two models' wave phases). Measured 15 Dec 2026 (this test,
-//   1334 s on one core, window 2.69-5.6 s): sway period 1.3911 s, u 1.3883 s; sway first
-//   harmonic 59.7 mm against the scaled Morison 60.0 mm (-0.5 %); the tip 0.041 T ahead of u,
-//   in the Morison band -0.091 ... +0.030 T. With the stem's IDA restarted at every advance
-//   (this test, 575 s): periods 1.4118 and 1.3839 s, sway 61.1 mm against 59.5 mm (+2.7 %),
-//   the tip 0.038 T ahead of u.
+//   ~ 5), widened by 0.03 T (the two models' wave phases). Measured (this test, ~10 min on
+//   one core, window 2.69-5.6 s): periods 1.4118 s (sway) and 1.3839 s (u), sway first
+//   harmonic 61.1 mm against the scaled Morison 59.5 mm (+2.7 %), the tip 0.038 T ahead of u,
+//   in the Morison band -0.091 ... +0.030 T (docs/COUPLING.md, "Stem in waves").
 // Also: the run completes (no guard, IDA or SPH stop), the tip sways and the flow oscillates at
 // the paddle's period (zero-up-crossing periods within 3 %).
 // Too long for the default suite (~29 000 particles, 5.6 s: ~11 min on one core): label
@@ -218,13 +216,13 @@ TEST(StemInWavesValidation, TipSwaysAtTheWavePeriodAsTheEnvelopesMorisonModel) {
   EXPECT_LE(w.lag, std::max(w.low.lag, w.high.lag) + kLagMargin * w.period);
 }
 
-// The extreme stems of the issue in the same waves, to 4.2 s (one period of full waves at the
-// stem after t0 = 2.69 s; ~9-10 min each on one core): each must complete (no guard, IDA or
-// SPH stop), stay upright (tip above 0.9 L: buoyancy and stiffness hold every one of them) and
-// sway by its own Morison model's first harmonic (same scaling and band as above; over one
-// period the zero-crossing period and the lag are not measurable to the test's margins).
-// Measured 15 Dec 2026 (runs of the same case, one core): see docs/COUPLING.md, "Extremes in
-// waves".
+// The extreme stems (very light, heavy, very soft, very stiff) in the same waves, to 4.2 s
+// (one period of full waves at the stem after t0 = 2.69 s; ~9-10 min each on one core): each
+// must complete (no guard, IDA or SPH stop), stay upright (tip above 0.9 L: buoyancy and
+// stiffness hold every one of them) and sway by its own Morison model's first harmonic (same
+// scaling and band as above; over one period the zero-crossing period and the lag are not
+// measurable to the test's margins).
+// Measured figures: docs/COUPLING.md, "Extremes in waves".
 constexpr double kExtremeEnd = 4.2;       // [s]
 constexpr double kUprightFraction = 0.9;  // [-] lowest tip z / L
 
@@ -248,12 +246,12 @@ TEST(StemInWavesValidation, VerySoftStemSwaysStably) {
 
 // The remedy the crawl diagnosis names first: Kelvin-Voigt joint damping of 1 ms (c = 1 ms x k,
 // the drag test's) damps the stiff stem's segment-scale modes while its first mode (1/omega_1
-// = 3.8 ms) and the wave (1.4 s) are untouched. The damped 1 GPa stem completes (401 s on one
-// core, 4 s of it in its IDA, the fluid's dt at ~4.4e-4 s throughout) and sways 4.6 mm at
-// the wave's first harmonic. Its sway is held by its stiffness, so it scales with the force and
+// = 3.8 ms) and the wave (1.4 s) are untouched. The damped 1 GPa stem completes (~4 s of the
+// run in its IDA, the fluid's dt at ~4.4e-4 s throughout) and sways 4.6 mm at the wave's first
+// harmonic. Its sway is held by its stiffness, so it scales with the force and
 // depends on C_D, unlike the buoyancy-held stems': asserted within the Morison sways for C_D
 // from 1 to the 4.3 this envelope has in steady flow at this dp (test_stem_drag.cpp), widened
-// by the same 20 %. Measured (15 Dec 2026, 537 s): 4.63 mm; Morison x u1 ratio 3.18 mm (C_D 1),
+// by the same 20 %. Measured (537 s on one core): 4.63 mm; Morison x u1 ratio 3.18 mm (C_D 1),
 // 3.88 mm (C_D 3) and 4.57 mm (C_D 4.3), so the envelope acts like C_D ~ 4 here too; tip
 // 0.161 T ahead of u, in the Morison band for C_D 1-4.3 (0.104-0.207 T ahead).
 TEST(StemInWavesValidation, VeryStiffStemWithJointDampingSwaysStably) {
@@ -272,21 +270,17 @@ TEST(StemInWavesValidation, VeryStiffStemWithJointDampingSwaysStably) {
 // The very stiff stem (1 GPa) without joint damping is not stable in these waves. Its exchange
 // goes unstable from t ~ 3.7 s: the force's step-to-step change grows 100x (2 mN -> 0.19 N per
 // fluid step), the force to 6.7 N (wave forces here are ~1 N), and the fluid's CFL step falls
-// from 4.4e-4 to 1.1e-4 s by 4.2 s. Until session 7 its IDA crawled there (3 000-18 000 steps in
-// single advances) and the crawl guard stopped it at 3.58 s; with the restart's first step from
-// the previous advance's largest step and no sliver steps (docs/COUPLING.md, "The stem's
-// integrator") IDA takes 3-12 steps per advance to the end, and the run completed the 4.2 s with
-// a tip sway in the Morison band, while the exchange blew up. The time-step collapse guard stops
-// it now: the mean step over 100 fluid steps falls below half the largest mean over 1000 (at
-// t = 4.07 s in that run's coupling record; the healthy stems of these tests stay above 0.74).
-// The case keeps Madsen's paddle term (xmlcases/stem_in_waves_short.xml). With the complete
-// 2nd-order paddle term (tried in session 8) the exchange's blow-up starts later (the
-// force's step-to-step change 15x its earlier level at 3.9 s, 130x at 4.0 s) and the ratio had
-// only reached 0.552 by 4.2 s, with the tip swaying at 0.24 s: the run "completed" with a corrupt
-// sway. So this test runs to kStiffEnd = 4.6 s (it stopped at 4.218 s, ratio 0.499, in 569 s on
-// one core; with the case's Madsen term, rerun in session 8, at 4.219 s in 349 s, where session 7
-// had 4.07 s), and the guard's lateness is an open problem (docs/COUPLING.md). The run must stop
-// with that diagnosis before the end.
+// from 4.4e-4 to 1.1e-4 s by 4.2 s. Its IDA takes 3-12 steps per advance throughout (the
+// restart's first step from the previous advance's largest step, no sliver steps:
+// docs/COUPLING.md, "The stem's integrator"), so the crawl guard does not see it; the
+// time-step collapse guard stops it: the mean step over 100 fluid steps falls below half the
+// largest mean over 1000 (the healthy stems of these tests stay above 0.74). The guard is late
+// for this failure: with the complete 2nd-order paddle term the tip already sways at 0.24 s
+// from ~4.0 s while the ratio is only 0.552 by 4.2 s, so a run to 4.2 s would complete with a
+// corrupt sway. So this test runs to kStiffEnd = 4.6 s; it stops at 4.219 s with the case's
+// Madsen term (349 s on one core) and at 4.218 s with the complete term (ratio 0.499, 569 s).
+// The guard's lateness is an open problem (docs/COUPLING.md). The run must stop with that
+// diagnosis before the end.
 constexpr double kStiffEnd = 4.6;  // [s]
 TEST(StemInWavesValidation, VeryStiffStemStopsWithTheTimeStepCollapseDiagnosis) {
   const WavesRun w = run_short_flume(

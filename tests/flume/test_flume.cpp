@@ -58,12 +58,12 @@ Measured measure(const FlumeRecord& r, std::size_t gauge, std::size_t probe, dou
 // beach from 1.0 m, the gauge at 0.5 m (0.22 L: the paddle's evanescent modes are down to ~1 %,
 // e^(-pi x / h)), 2-period ramp, 3 waves: the zero-crossing period within 1 % and the
 // first-harmonic wave height 2 |Z1| within 5 % (the validation bands, at the generation gauge),
-// mass exact. Measured (session 8, 1 and 2 threads): T +0.04 to +0.5 %, 2 |Z1| -1.2 to -2.3 %
-// (the zero-crossing height, printed, +3.8 to +4.6 %: the crests and troughs carry particle
-// noise and the near beach's reflection). Until session 8 this ran dp = 0.035 m (H/dp 2.6) with a
-// 1-period ramp over 2 waves and asserted the zero-crossing height: with 2 threads (whose sums
-// differ at round-off from run to run) it read H -1.0 to -6.9 % and T +0.5 to +2.0 % over
-// repeated runs, so it failed at random.
+// mass exact. Measured (1 and 2 threads): T +0.04 to +0.5 %, 2 |Z1| -1.2 to -2.3 % (the
+// zero-crossing height, printed, +3.8 to +4.6 %: the crests and troughs carry particle noise
+// and the near beach's reflection). The first harmonic is asserted rather than the
+// zero-crossing height, and dp 0.025 m over 3 waves rather than a coarser, shorter run: with 2
+// threads (whose sums differ at round-off from run to run) a dp = 0.035 m run over 2 waves
+// reads H -1.0 to -6.9 % and T +0.5 to +2.0 % over repeated runs.
 TEST(Flume, Smoke2DRegularWave) {
   FlumeRunConfig c;
   c.dp = 0.025;
@@ -94,7 +94,7 @@ TEST(Flume, Smoke2DRegularWave) {
 }
 
 // CI-size validation (~2 min, label validation): dp = 0.025 m (H/dp = 3.6, h/dp = 14),
-// coefh 1.2 (h = 1.70 dp: with 1.0 the wave lost 15 % of its height over the first
+// coefh 1.2 (h = 1.70 dp: with 1.0 the wave loses 15 % of its height over the first
 // wavelength, with 1.2 9 %; docs/WAVES.md), coefsound 10, Verlet, laminar viscosity (nu = 1e-6
 // m^2/s: the artificial viscosity acts like nu = alpha h c0 / 8 = 8e-4 m^2/s here, whose bed
 // boundary layer damps the wave; docs/WAVES.md), 2nd-order paddle with a 2-period ramp, 5 waves
@@ -111,8 +111,9 @@ TEST(Flume, Smoke2DRegularWave) {
 //  - reflection from the gauges 1.71 / 2.28 m (0.25 L apart): Kr < 0.10;
 //  - mass: no fluid particle lost, total mass unchanged.
 // The stem gauge's height, crest, trough and u against the target wave are printed, not
-// asserted: at this resolution the wave loses ~9 % of its height over the first wavelength
-// (docs/WAVES.md, convergence), and u/Stokes scatters by +-2 % with the thread count.
+// asserted: with DBC and Verlet at this resolution the wave loses ~9 % of its height over the
+// first wavelength (docs/WAVES.md, "What damps the wave"), and u/Stokes scatters by +-2 % with
+// the thread count.
 TEST(Flume, Validation2DReferenceWave) {
   FlumeRunConfig c;
   c.dp = 0.025;
@@ -194,15 +195,14 @@ TEST(Flume, Validation2DReferenceWave) {
 // over the first wavelength (docs/WAVES.md, "What damps the wave"): mDBC walls and paddle and
 // the symplectic scheme. With them the stem gauge (2.28 m = 1 L) is asserted against the target
 // wave, over 5 waves:
-//  - height within 5 % (the band), period within 1 %;
+//  - height within 5 %, period within 1 %;
 //  - crest and trough within 0.05 H of 2nd-order Stokes;
 //  - u1 at mid-depth within 10 % of Stokes;
 //  - reflection from 1.71 / 2.28 m: Kr < 0.10; mass exact.
-// Measured (18 Dec 2026, session 8, with the complete theory's 2nd-order paddle term; one core,
-// another job running): this test 154 s, H -1.7 %, T -0.08 %, crest / trough 52.1 / -36.4 mm
-// (Stokes 53.2 / -36.8), u1 -7.3 %, Kr 0.010. With Madsen's term (15 Dec): H -3.1 %, crest /
-// trough 49.3 / -38.0 mm, u1 -7.5 %. kelp run of xmlcases/flume2d_regular.xml (68 s): H -0.5 %
-// (docs/WAVES.md; DBC and Verlet: -9.1 %; coefh 1.0 as well: -16.5 %).
+// Measured (with the complete theory's 2nd-order paddle term; one core, another job running):
+// this test 154 s, H -1.7 %, T -0.08 %, crest / trough 52.1 / -36.4 mm (Stokes 53.2 / -36.8),
+// u1 -7.3 %, Kr 0.010. kelp run of xmlcases/flume2d_regular.xml (68 s): H -0.5 %
+// (docs/WAVES.md; DBC and Verlet: -9.1 %; coefh 1.0 as well: -16.5 %, both with Madsen's term).
 // The CI-size 2D flume with the settings that keep the wave (xmlcases/flume2d_regular.xml).
 FlumeRunConfig wave_keeping_flume() {
   FlumeRunConfig c;
@@ -350,7 +350,7 @@ struct DecayingFreeWaveFit {
 //    than a quarter of it;
 //  - with the complete theory's term |Z2| stays with the local bound harmonic along the flume:
 //    rms deviation over the 9 gauges below 10 % (no beating).
-// Measured (session 8, 18 Dec 2026; two runs of the three paddles, ~7.5 min on one core; the
+// Measured (two runs of the three paddles, ~7.5 min on one core; the
 // runs differ at round-off with the threads, and so by ~0.3 mm in the free parts): the free
 // wave decays as e^{-mu x}, mu = 0.31 +- 0.06 and 0.23 +- 0.06 1/m; at the paddle 4.65 +- 0.41
 // and 4.62 +- 0.39 mm with the 1st-order paddle, 2.18 and 2.20 mm with Madsen's term, 0.39 +-
@@ -358,8 +358,8 @@ struct DecayingFreeWaveFit {
 // rms 28-31 %, 13 % and 7 % (largest 41-47 %, 23 %, 13-17 %). The complete term's own wave is
 // 4.87 +- 0.47 and 4.68 +- 0.43 mm (theory 4.37) at 176-177 +- 2 deg from the free wave;
 // Madsen's 2.63 +- 0.35 and 2.45 +- 0.31 mm (theory 1.53: 3 sigma off in both runs; not
-// explained) at 166-174 +- 5 deg. Before session 8 the fit had no decay and only Madsen's term
-// was run: F1 3.46 mm, "2.3 times the theory".
+// explained) at 166-174 +- 5 deg. Without the decay in the fit the free waves read ~0.7 of
+// these (the mean over 0.5-2.5 m of a decaying wave).
 TEST(Flume, ValidationSecondOrderPaddleTermOpposesTheFreeHarmonic) {
   const double k2 = hydro::wave_number(2.0 * kStokes.omega(), kDepth);
   const double a = 0.5 * kHeight;

@@ -230,9 +230,9 @@ RestThrust paddle_at_rest(const std::string& boundary) {
 // acoustic ringing (+-1 % instantaneously, period 2 x 0.35 m / c0 = 0.05 s: averaged over
 // 0.2 s = 4 periods it leaves < 0.1 %) and the lattice start's mean over-pressure of ~1 % that
 // the pressure gauges see in the still tank (docs/SPH.md, Output and gauges). The paddle alone
-// (its paddle.csv force) within 5 %: measured -2.25 % mDBC, -2.42 % DBC. (Before the corner
-// mirror, mDBC's bed under the paddle had no pressure, the paddle alone read -0.3 %, and the
-// fluid of the corner slipped under the paddle in 3D.) The front layer's own pressure is printed,
+// (its paddle.csv force) within 5 %: measured -2.25 % mDBC, -2.42 % DBC. (Without the corner
+// mirror, mDBC's bed under the paddle has no pressure, the paddle alone reads -0.3 %, and the
+// fluid of the corner slips under the paddle in 3D.) The front layer's own pressure is printed,
 // not asserted (it is 1-2 % of rho0 g h above hydrostatics with either method).
 TEST(FlumeMdbcXml, PaddleAtRestCarriesHydrostaticThrust) {
   const Real thrust = kRho0 * kG * 0.2 * 0.2 / 2;

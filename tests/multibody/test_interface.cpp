@@ -104,9 +104,9 @@ TEST(Interface, RestartAtEveryAdvanceFollowsTheSameTrajectory) {
 // (IntegratorOptions::reuse_newton_matrix, the default) and without. A stale matrix changes
 // only how Newton converges, not what it converges to: the two runs agree to IDA's Newton
 // tolerance, far inside the tolerance of the integration (the uninterrupted run differs from
-// both by the error of the restarts' BDF1 steps), and the reuse builds fewer Jacobians. (With the
-// factors copied by SUNMatCopy, which drops the LU's fill-in rows, the reused matrix was wrong:
-// 1446 steps instead of 836, and more Jacobians than without reuse.)
+// both by the error of the restarts' BDF1 steps), and the reuse builds fewer Jacobians. (Factors
+// copied by SUNMatCopy, which drops the LU's fill-in rows, give a wrong reused matrix: 1446
+// steps instead of 836, and more Jacobians than without reuse; this test catches that.)
 TEST(Interface, NewtonMatrixReuseAcrossRestartsKeepsTheTrajectory) {
   const int n = 10;
   const RodSpec rod = reference_rod(n, JointPlacement::Hencky, 0.0);
@@ -164,11 +164,12 @@ TEST(Interface, NewtonMatrixReuseAcrossRestartsKeepsTheTrajectory) {
               0.05 * static_cast<double>(b.steps));
 }
 
-// A run's first step a hair short of the advance (the restart's first step is chosen from
-// earlier steps, and the advances of the coupling vary) must not leave a sliver of a step for
-// the end: the index-2 Newton matrix is conditioned like 1/h^2, and IDA failed to converge on a
-// 1e-12 s remainder (the still tank of bench_coupled_step, before the fix). The advance loop
-// splits a remainder between one and two steps into halves from the first step on.
+// A run's first step a hair short of the advance (the restart's first step is chosen from the
+// previous advance's steps, and the advances of the coupling vary) must not leave a sliver of a
+// step for the end: the index-2 Newton matrix is conditioned like 1/h^2, and IDA fails to
+// converge on a 1e-12 s remainder (as in the still tank of bench_coupled_step without the
+// split). The advance loop splits a remainder between one and two steps into halves from the
+// first step on.
 TEST(Interface, FirstStepJustShortOfTheAdvanceLeavesNoSliver) {
   const int n = 10;
   const RodSpec rod = reference_rod(n, JointPlacement::Hencky, 0.0);

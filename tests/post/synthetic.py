@@ -1,5 +1,5 @@
 """Synthetic kelp run output for the kelp-post tests, in exactly the layout the C++
-writer produces (docs/POSTPROCESSING.md, "Run output"): a cantilever along +z swaying in x
+writer produces (docs/POSTPROCESSING.md, "Inputs"): a cantilever along +z swaying in x
 as w(s, t) = A phi1(s) sin(omega t), phi1 the clamped-free first mode normalised to 1
 at the tip, with a uniform line force f0 cos(omega t) in x."""
 

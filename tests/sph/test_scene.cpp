@@ -79,7 +79,7 @@ TEST(Scene, DamBreak3dXmlEqualsTheProgrammaticBenchBuild) {
     ASSERT_EQ(q.mass[i], p.mass[i]) << i;
     ASSERT_EQ(q.id[i], p.id[i]) << i;
   }
-  // The options of the benchmark case and the bench's domain.
+  // The options of the benchmark case (DualSPHysics' 3D dam break) and the bench's domain.
   const FluidOptions<3>& o = scene.options;
   EXPECT_EQ(o.kernel, Kernel::CubicSpline);
   EXPECT_EQ(o.scheme, TimeScheme::Verlet);

@@ -1,7 +1,7 @@
 // 3D still-water tank (DBC walls on all four sides and the bed): after settling, interior
 // pressure is hydrostatic within 2 % of rho0 g H, the free surface (elevation gauges >= 2h from
 // the walls) is flat and at the still-water level within dp/2, no particle crosses a wall and
-// mass is conserved. The 3D counterpart of test_still_water.cpp (issue 3).
+// mass is conserved. The 3D counterpart of test_still_water.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
