@@ -88,7 +88,7 @@ std::size_t assign_ghost_offsets(ParticleSet<D>& p, const SolidShape<D>& shape, 
 // mirror through the face's lower edge into the fluid. Mirrored across the bed alone (the static
 // walls), their ghost nodes lie inside the paddle, where there is no fluid: they get rho0, zero
 // pressure, and the fluid of the bottom row slips under the paddle's lower edge (measured in the
-// 3D flume: one row of 12 particles behind the paddle by t = 0.18 s, the run stopped at 1.88 s).
+// 3D flume: one row of 12 particles behind the paddle by t = 0.18 s, the run stops at 1.88 s).
 template <int D>
 struct PaddleWallGhosts {
   LatticeBox<D> tank;              // inner (fluid) box of the tank the paddle stands in

@@ -283,7 +283,7 @@ std::vector<double> stem_densities(const sph::ParticleSet<3>& p, const CoupledSt
 }
 
 // A coupled stem whose segments are shorter than this many dp carries one layer of particles
-// per segment (docs/COUPLING.md, "Stem in waves": such a coarse stem folded in waves).
+// per segment (docs/COUPLING.md, "Stem in waves": such a coarse stem folds in waves).
 constexpr double kMinSegmentLayers = 2.0;
 
 // Warnings about the coupled stems of a 3D fluid case (printed by kelp run and kelp info).
