@@ -34,7 +34,7 @@
      dp = D/6: --set fluid.dp=0.0016666666666666668 --set stem.coupling.envelope=0.01
   plus --set stem.segments=20 (or more) at those: the default 5 segments are 2 dp = 0.05 m long
   at dp = 0.025 m, the shortest that carries two layers of particles (with one layer, 10
-  segments, the coarse stem folded in waves; kelp warns below 2 dp, docs/COUPLING.md).
+  segments, the coarse stem folds in waves; kelp warns below 2 dp, docs/COUPLING.md).
   Every coordinate below is a multiple of 0.025 m and of 0.01 m, so the lattice (and the
   stem's base on a lattice corner) stays exact for all of them. Particle counts, dt and
   projected wall times: docs/COUPLING.md. The short flume for the CI test:
