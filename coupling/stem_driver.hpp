@@ -57,7 +57,7 @@ struct CouplingRecord {
 // seconds (a sustained exponential growth of rate >= ln(growth_per_window) / window, 35 1/s by
 // default) while above the energy of the whole stem moving at `floor_speed`. The forcing of a
 // case (waves of period ~1 s, a stem set swinging) cannot grow the energy that fast for that
-// long; the partitioned exchange's instabilities do (64-140 1/s measured; docs/COUPLING.md,
+// long; the partitioned exchange's instabilities do (64-183 1/s measured; docs/COUPLING.md,
 // "Stability guard").
 struct StemGuardOptions {
   bool enabled = true;
@@ -131,7 +131,7 @@ class StemDriver : public sph::BoundaryDriver<3> {
   bool keep_records = true;
   // true: the chain's IDA restarts at every advance, where the held wrenches jump (BDF order
   // 1, consistent derivatives); false: one BDF history across the jumps. Same solution within
-  // the tolerances; the restart is 1.5-8x cheaper (bench_chain_advance, docs/COUPLING.md).
+  // the tolerances; the restart is 5-8x cheaper (bench_chain_advance, docs/COUPLING.md).
   bool restart_chain_each_advance = true;
   // true: the stem is a fixed boundary of its particles. The chain is never advanced and the
   // particles never moved (they stay where they were added, at rest); the fluid force is
