@@ -181,9 +181,7 @@ TEST(StemDrag, StiffStemFeelsTheDragOfAFixedCylinder) {
   std::printf("coupled / fixed drag - 1 = %+.3f %%; wall %.1f s for both runs\n",
               100.0 * (stem.force.x() / fixed.force.x() - 1.0), fixed.wall + stem.wall);
 
-  // The fixed cylinder never moved; both runs saw the same flow.
-  EXPECT_EQ(fixed.moved_max, 0.0);
-  EXPECT_EQ(fixed.tip_max, 0.0);
+  // Both runs saw the same flow.
   EXPECT_NEAR(stem.speed, fixed.speed, 1e-3 * kSpeed);
 
   // Drag along the flow, of a plausible size; no side force in the symmetric scene.

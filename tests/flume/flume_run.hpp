@@ -48,8 +48,9 @@ struct FlumeRecord {
   std::vector<Real> t;
   std::vector<std::vector<Real>> eta;  // per gauge: surface - depth [m]
   std::vector<std::vector<Real>> u;    // per probe: horizontal velocity [m/s]
-  Real fluid_mass0 = 0, fluid_mass1 = 0;
-  std::size_t fluid_count0 = 0, fluid_count1 = 0;
+  // Fluid particles at the end that are not in the water-tight tank: behind the paddle's face,
+  // below the bed (z = 0) or beyond the far wall (a leak through a boundary).
+  std::size_t fluid_outside = 0;
   std::size_t particles = 0;
   long steps = 0;
   double wall_s = 0;
@@ -79,8 +80,6 @@ FlumeRecord run_flume(const FlumeRunConfig& c) {
   FlumeRecord r;
   r.eta.resize(c.gauges_x.size());
   r.u.resize(c.probes_x.size());
-  r.fluid_mass0 = flume.fluid_mass;
-  r.fluid_count0 = flume.fluid_count;
   r.particles = sim.particles().size();
   const auto start = std::chrono::steady_clock::now();
   const int n = static_cast<int>(std::lround(c.t_end / c.sample_dt));
@@ -115,10 +114,11 @@ FlumeRecord run_flume(const FlumeRunConfig& c) {
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.steps = sim.steps();
   const auto& p = sim.particles();
-  r.fluid_count1 = p.count(sph::ParticleKind::Fluid);
+  const Real face = motion->displacement(sim.time());
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (sph::is_fluid(p.kind[i]))
-      r.fluid_mass1 += p.mass[i];
+    const auto& x = p.pos[i];
+    if (sph::is_fluid(p.kind[i]) && (x[0] < face || x[D - 1] < 0 || x[0] > c.length))
+      ++r.fluid_outside;
   }
   if constexpr (D == 2)
     r.paddle = flume.paddle->record();

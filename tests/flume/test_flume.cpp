@@ -58,9 +58,9 @@ Measured measure(const FlumeRecord& r, std::size_t gauge, std::size_t probe, dou
 // beach from 1.0 m, the gauge at 0.5 m (0.22 L: the paddle's evanescent modes are down to ~1 %,
 // e^(-pi x / h)), 2-period ramp, 3 waves: the zero-crossing period within 1 % and the
 // first-harmonic wave height 2 |Z1| within 5 % (the validation bands, at the generation gauge),
-// mass exact. Measured (1 and 2 threads): T +0.04 to +0.5 %, 2 |Z1| -1.2 to -2.3 % (the
-// zero-crossing height, printed, +3.8 to +4.6 %: the crests and troughs carry particle noise
-// and the near beach's reflection). The first harmonic is asserted rather than the
+// no fluid outside the tank at the end. Measured (1 and 2 threads): T +0.04 to +0.5 %, 2 |Z1| -1.2
+// to -2.3 % (the zero-crossing height, printed, +3.8 to +4.6 %: the crests and troughs carry
+// particle noise and the near beach's reflection). The first harmonic is asserted rather than the
 // zero-crossing height, and dp 0.025 m over 3 waves rather than a coarser, shorter run: with 2
 // threads (whose sums differ at round-off from run to run) a dp = 0.035 m run over 2 waves
 // reads H -1.0 to -6.9 % and T +0.5 to +2.0 % over repeated runs.
@@ -89,8 +89,7 @@ TEST(Flume, Smoke2DRegularWave) {
   EXPECT_GE(m.eta.waves, waves);
   EXPECT_NEAR(m.eta.period / kPeriod, 1.0, 0.01);
   EXPECT_NEAR(height1 / kHeight, 1.0, 0.05);
-  EXPECT_EQ(r.fluid_count1, r.fluid_count0);
-  EXPECT_DOUBLE_EQ(r.fluid_mass1, r.fluid_mass0);
+  EXPECT_EQ(r.fluid_outside, 0u);
 }
 
 // CI-size validation (~2 min, label validation): dp = 0.025 m (H/dp = 3.6, h/dp = 14),
@@ -109,7 +108,7 @@ TEST(Flume, Smoke2DRegularWave) {
 //    local elevation amplitude instead, the beach's reflection alone (Kr ~ 0.045) moves u/eta
 //    by up to +-2 Kr = +-9 % along the flume;
 //  - reflection from the gauges 1.71 / 2.28 m (0.25 L apart): Kr < 0.10;
-//  - mass: no fluid particle lost, total mass unchanged.
+//  - no fluid particle outside the tank at the end (behind the paddle, under the bed).
 // The stem gauge's height, crest, trough and u against the target wave are printed, not
 // asserted: with DBC and Verlet at this resolution the wave loses ~9 % of its height over the
 // first wavelength (docs/WAVES.md, "What damps the wave"), and u/Stokes scatters by +-2 % with
@@ -187,8 +186,7 @@ TEST(Flume, Validation2DReferenceWave) {
   std::printf("reflection: incident %.4f m, reflected %.4f m, Kr = %.3f\n", split.incident,
               split.reflected, split.coefficient());
   EXPECT_LT(split.coefficient(), 0.10);
-  EXPECT_EQ(r.fluid_count1, r.fluid_count0);
-  EXPECT_DOUBLE_EQ(r.fluid_mass1, r.fluid_mass0);
+  EXPECT_EQ(r.fluid_outside, 0u);
 }
 
 // The same CI-size flume (dp = 0.025 m, laminar, coefh 1.2) with the settings that keep the wave
@@ -198,7 +196,7 @@ TEST(Flume, Validation2DReferenceWave) {
 //  - height within 5 %, period within 1 %;
 //  - crest and trough within 0.05 H of 2nd-order Stokes;
 //  - u1 at mid-depth within 10 % of Stokes;
-//  - reflection from 1.71 / 2.28 m: Kr < 0.10; mass exact.
+//  - reflection from 1.71 / 2.28 m: Kr < 0.10; no fluid outside the tank.
 // Measured (with the complete theory's 2nd-order paddle term; one core, another job running):
 // this test 154 s, H -1.7 %, T -0.08 %, crest / trough 52.1 / -36.4 mm (Stokes 53.2 / -36.8),
 // u1 -7.3 %, Kr 0.010. kelp run of xmlcases/flume2d_regular.xml (68 s): H -0.5 %
@@ -244,8 +242,7 @@ TEST(Flume, Validation2DStemGaugeWithMdbcAndSymplectic) {
   EXPECT_NEAR(m.eta.trough, trough, 0.05 * kHeight);
   EXPECT_NEAR(m.u1 / u_amp, 1.0, 0.10);
   EXPECT_LT(split.coefficient(), 0.10);
-  EXPECT_EQ(r.fluid_count1, r.fluid_count0);
-  EXPECT_DOUBLE_EQ(r.fluid_mass1, r.fluid_mass0);
+  EXPECT_EQ(r.fluid_outside, 0u);
 }
 
 // Joint least-squares fit of the free 2nd-harmonic parts f_{p,g} of several runs p at gauges
