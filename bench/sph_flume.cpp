@@ -102,7 +102,6 @@ int main(int argc, char** argv) {
                   rs.coefficient());
     }
   }
-  std::printf("fluid particles %zu -> %zu, mass %.6g -> %.6g\n", r.fluid_count0, r.fluid_count1,
-              r.fluid_mass0, r.fluid_mass1);
+  std::printf("fluid particles outside the tank at the end: %zu\n", r.fluid_outside);
   return 0;
 }
