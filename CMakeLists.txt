@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(KELP_WERROR "Treat compiler warnings as errors" ON)
 add_library(kelp_warnings INTERFACE)
+include(cmake/KelpModule.cmake)
 target_compile_options(kelp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                                -Wno-sign-conversion $<$<BOOL:${KELP_WERROR}>:-Werror>)
 
@@ -35,6 +36,22 @@ add_subdirectory(coupling)
 add_subdirectory(app)
 add_subdirectory(tools)
 add_subdirectory(bench)
+
+# `cmake --install build [--prefix DIR]`: the libraries (kelp::multibody, kelp::sph, ...) with
+# their headers and a CMake package (find_package(kelp)), the kelp and kelp-post programs, the
+# cases and the docs.
+install(TARGETS kelp_warnings EXPORT kelpTargets)
+install(EXPORT kelpTargets NAMESPACE kelp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kelp)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/kelpConfig.cmake.in ${PROJECT_BINARY_DIR}/kelpConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kelp)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/kelpConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/kelpConfig.cmake ${PROJECT_BINARY_DIR}/kelpConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kelp)
+install(DIRECTORY xmlcases DESTINATION ${CMAKE_INSTALL_DATADIR}/kelp)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 include(CTest)
 if(BUILD_TESTING)

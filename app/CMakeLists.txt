@@ -5,8 +5,9 @@ add_library(kelp_app
   stem_chain.cpp
   stem_run.cpp
   fluid_scene.cpp
+  gauge_recorder.cpp
   fluid_run.cpp
   fluid_info.cpp
 )
-target_include_directories(kelp_app PUBLIC ${PROJECT_SOURCE_DIR})
+kelp_module(kelp_app app)
 target_link_libraries(kelp_app PUBLIC kelp_multibody kelp_hydro kelp_casefile kelp_io kelp_sph kelp_coupling PRIVATE kelp_warnings)

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/fluid_scene.hpp"
+#include "app/gauge_recorder.hpp"
 #include "app/stem_chain.hpp"
 #include "casefile/parser.hpp"
 #include "io/csv_table.hpp"
@@ -94,6 +95,34 @@ const std::vector<std::string> kCouplingColumns = {
     "My_base_Nm", "Mz_base_Nm",   "power_W",      "work_J",       "Rx_clamp_N", "Ry_clamp_N",
     "Rz_clamp_N", "MRx_clamp_Nm", "MRy_clamp_Nm", "MRz_clamp_Nm", "ida_steps"};
 
+constexpr int kCouplingDigits = 10;  // significant digits of <stem>_coupling.csv
+constexpr int kPaddleDigits = 9;     // of paddle.csv
+
+// paddle.csv (docs/OUTPUT.md): the paddle's motion and force record, world axes; a 2D flume
+// lies in x-z and its force is per metre of width.
+void write_paddle_csv(const std::string& path, const std::vector<sph::PaddleSample<2>>& record) {
+  io::CsvTable csv(path,
+                   {"time_s", "X_m", "velocity_m_s", "force_time_s", "force_x_N_per_m",
+                    "force_z_N_per_m", "absorption_X_m", "absorption_eta_error_m"},
+                   kPaddleDigits);
+  for (const auto& s : record) {
+    csv.row({s.t, s.displacement, s.velocity, s.force_time, s.force[0], s.force[1], s.correction,
+             s.eta_error});
+  }
+  csv.flush();
+}
+void write_paddle_csv(const std::string& path, const std::vector<sph::PaddleSample<3>>& record) {
+  io::CsvTable csv(path,
+                   {"time_s", "X_m", "velocity_m_s", "force_time_s", "force_x_N", "force_y_N",
+                    "force_z_N", "absorption_X_m", "absorption_eta_error_m"},
+                   kPaddleDigits);
+  for (const auto& s : record) {
+    csv.row({s.t, s.displacement, s.velocity, s.force_time, s.force[0], s.force[1], s.force[2],
+             s.correction, s.eta_error});
+  }
+  csv.flush();
+}
+
 std::vector<double> coupling_row(const coupling::CouplingRecord& r) {
   return {r.time,
           r.dt,
@@ -118,7 +147,7 @@ std::vector<double> coupling_row(const coupling::CouplingRecord& r) {
 template <int D>
 class AfterStep : public sph::StepModifier<D> {
  public:
-  AfterStep(sph::GaugeRecorder<D>& gauges, const RunScene& scene)
+  AfterStep(GaugeRecorder<D>& gauges, const RunScene& scene)
       : gauges_(gauges), scene_(scene) {}
   void after_step(sph::Real t_new, sph::Real /*dt*/, sph::ParticleSet<D>& p) override {
     gauges_.record(t_new, p);
@@ -128,7 +157,7 @@ class AfterStep : public sph::StepModifier<D> {
   Progress* progress = nullptr;  // set during an advance
 
  private:
-  sph::GaugeRecorder<D>& gauges_;
+  GaugeRecorder<D>& gauges_;
   const RunScene& scene_;
 };
 
@@ -177,12 +206,8 @@ class FluidScene : public RunScene {
                             {"diffusion", sph::to_string(model.opt.diffusion)},
                             {"case_file", spec.file}};
     output_ = std::make_unique<io::SphOutput>(options.output_dir, spec.name, info);
-    try {
-      gauges_ = std::make_unique<sph::GaugeRecorder<D>>(options.output_dir, scene.gauges, model,
-                                                        sim_->domain());
-    } catch (const sph::GaugeOutputError& e) {
-      throw io::OutputError(e.what());
-    }
+    gauges_ = std::make_unique<GaugeRecorder<D>>(options.output_dir, scene.gauges, model,
+                                                 sim_->domain());
     // Coupled stems: results.h5 / <stem>_tip.csv (io/RunOutput) and <stem>_coupling.csv.
     if (!assembly_.stems.empty()) {
       std::vector<io::StemOutputInfo> infos;
@@ -191,7 +216,8 @@ class FluidScene : public RunScene {
       stem_output_ = std::make_unique<io::RunOutput>(options.output_dir, spec.name, infos);
       for (const CaseStem& c : assembly_.stems) {
         coupling_csv_.push_back(std::make_unique<io::CsvTable>(
-            options.output_dir + "/" + c.stem.name + "_coupling.csv", kCouplingColumns));
+            options.output_dir + "/" + c.stem.name + "_coupling.csv", kCouplingColumns,
+            kCouplingDigits));
         written_records_.push_back(0);
       }
     }
@@ -238,9 +264,6 @@ class FluidScene : public RunScene {
     } catch (const mb::IntegrationError& e) {
       after_step_->progress = nullptr;
       throw RunFailure(std::string("coupled stem: ") + e.what());
-    } catch (const sph::GaugeOutputError& e) {
-      after_step_->progress = nullptr;
-      throw io::OutputError(e.what());
     } catch (...) {
       after_step_->progress = nullptr;
       throw;
@@ -287,13 +310,8 @@ class FluidScene : public RunScene {
   }
 
   void close(const std::string& status) override {
-    if (paddle_) {
-      try {
-        paddle_->write_csv(options_.output_dir + "/paddle.csv");
-      } catch (const std::runtime_error& e) {
-        throw io::OutputError(e.what());
-      }
-    }
+    if (paddle_)
+      write_paddle_csv(options_.output_dir + "/paddle.csv", paddle_->record());
     output_->set_status(status);
     output_->close();
     if (stem_output_) {
@@ -348,13 +366,7 @@ class FluidScene : public RunScene {
   }
 
  private:
-  void record_gauges(double t) {
-    try {
-      gauges_->record(t, sim_->particles());
-    } catch (const sph::GaugeOutputError& e) {
-      throw io::OutputError(e.what());
-    }
-  }
+  void record_gauges(double t) { gauges_->record(t, sim_->particles()); }
 
   const casefile::CaseSpec& spec_;
   const RunOptions& options_;
@@ -363,7 +375,7 @@ class FluidScene : public RunScene {
   std::shared_ptr<sph::PistonWavemakerDriver<D>> paddle_;
   std::unique_ptr<FrameMaker<D>> frames_;
   std::unique_ptr<io::SphOutput> output_;
-  std::unique_ptr<sph::GaugeRecorder<D>> gauges_;
+  std::unique_ptr<GaugeRecorder<D>> gauges_;
   std::unique_ptr<io::RunOutput> stem_output_;
   std::vector<std::unique_ptr<io::CsvTable>> coupling_csv_;
   std::vector<std::size_t> written_records_;

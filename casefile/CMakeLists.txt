@@ -4,7 +4,7 @@ add_library(kelp_casefile
   parser.cpp
   reference.cpp
 )
-target_include_directories(kelp_casefile PUBLIC ${PROJECT_SOURCE_DIR})
+kelp_module(kelp_casefile casefile)
 target_link_libraries(kelp_casefile PUBLIC kelp_multibody kelp_sph Eigen3::Eigen PRIVATE kelp_warnings tinyxml2::tinyxml2)
 
 # Prints the format reference generated from the schema: regenerate docs/FORMAT.md with

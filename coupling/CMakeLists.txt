@@ -9,5 +9,5 @@ add_library(kelp_coupling
   local_fluid_grid.cpp
   boundary_pressure.cpp
 )
-target_include_directories(kelp_coupling PUBLIC ${PROJECT_SOURCE_DIR})
+kelp_module(kelp_coupling coupling)
 target_link_libraries(kelp_coupling PUBLIC kelp_sph kelp_multibody PRIVATE kelp_warnings)

@@ -6,5 +6,5 @@ add_library(kelp_hydro
   flow_field.cpp
   morison_load.cpp
 )
-target_include_directories(kelp_hydro PUBLIC ${PROJECT_SOURCE_DIR})
+kelp_module(kelp_hydro hydro)
 target_link_libraries(kelp_hydro PUBLIC kelp_multibody Eigen3::Eigen PRIVATE kelp_warnings)

@@ -4,7 +4,7 @@ add_library(kelp_io
   sph_output.cpp
   csv_table.cpp
 )
-target_include_directories(kelp_io PUBLIC ${PROJECT_SOURCE_DIR})
+kelp_module(kelp_io io)
 target_include_directories(kelp_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(kelp_io PRIVATE ${HDF5_C_DEFINITIONS} KELP_VERSION="${PROJECT_VERSION}")
 target_link_libraries(kelp_io PUBLIC Eigen3::Eigen PRIVATE kelp_warnings ${HDF5_C_LIBRARIES})

@@ -2,6 +2,8 @@
 #include "io/csv_table.hpp"
 
 #include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 
 #include "io/run_output.hpp"
@@ -27,11 +29,22 @@ void CsvTable::row(const std::vector<double>& values) {
     throw OutputError("'" + path_ + "': a row of " + std::to_string(values.size()) +
                       " values for " + std::to_string(columns_) + " columns");
   }
+  std::string line;
+  char buf[64];
   for (std::size_t k = 0; k < values.size(); ++k) {
-    if (std::fprintf(file_.get(), "%s%.*g", k ? "," : "", precision_, values[k]) < 0)
-      throw OutputError("cannot write '" + path_ + "': " + std::strerror(errno));
+    if (k > 0)
+      line += ',';
+    if (std::isnan(values[k])) {
+      line += "nan";
+    } else if (precision_ > 0) {
+      std::snprintf(buf, sizeof buf, "%.*g", precision_, values[k]);
+      line += buf;
+    } else {
+      line.append(buf, std::to_chars(buf, buf + sizeof buf, values[k]).ptr);
+    }
   }
-  if (std::fputc('\n', file_.get()) == EOF)
+  line += '\n';
+  if (std::fputs(line.c_str(), file_.get()) < 0)
     throw OutputError("cannot write '" + path_ + "': " + std::strerror(errno));
 }
 

@@ -1,6 +1,6 @@
 // A CSV table written row by row: a header line of column names with units, then one line of
 // numbers per row, each row flushed so that a run stopped at any point leaves complete lines.
-// The writer of every per-step CSV of a run (the coupled stems' <stem>_coupling.csv).
+// The writer of every per-step CSV of a run: gauge_<name>.csv, paddle.csv, <stem>_coupling.csv.
 #pragma once
 
 #include <cstdio>
@@ -13,7 +13,9 @@ namespace kelp::io {
 class CsvTable {
  public:
   // Creates (truncates) `path` and writes the header. Throws OutputError.
-  CsvTable(std::string path, const std::vector<std::string>& columns, int precision = 10);
+  // precision: significant digits (printf %.Ng); 0, the default: the shortest text that reads
+  // back to the same double (round trip). NaN prints as "nan".
+  CsvTable(std::string path, const std::vector<std::string>& columns, int precision = 0);
   // One row of as many values as columns (integers print exactly). Throws OutputError.
   void row(const std::vector<double>& values);
   void flush();  // Throws OutputError.

@@ -6,7 +6,7 @@ add_library(kelp_multibody
   ida_integrator.cpp
   chain_system.cpp
 )
-target_include_directories(kelp_multibody PUBLIC ${PROJECT_SOURCE_DIR})
+kelp_module(kelp_multibody multibody)
 target_link_libraries(kelp_multibody
   PUBLIC Eigen3::Eigen
   PRIVATE kelp_warnings SUNDIALS::ida_shared SUNDIALS::nvecserial_shared

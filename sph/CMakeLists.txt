@@ -15,7 +15,7 @@ add_library(kelp_sph
   gauges.cpp
   scene.cpp
 )
-target_include_directories(kelp_sph PUBLIC ${PROJECT_SOURCE_DIR})
+kelp_module(kelp_sph sph)
 target_link_libraries(kelp_sph PUBLIC kelp_hydro Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE kelp_warnings)
 # The interaction loops call sqrt on r^2 >= 0 and select between branch values; without errno
 # handling and with non-trapping math (no effect on results) they vectorise

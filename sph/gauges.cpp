@@ -1,13 +1,9 @@
 // Gauges: kernel interpolation of velocity, pressure and fluid fraction at arbitrary points over
-// the fluid particles (own 2h cell grid), the free-surface search, and the CSV recorder.
+// the fluid particles (own 2h cell grid) and the free-surface search.
 #include "sph/gauges.hpp"
 
 #include <algorithm>
-#include <cerrno>
-#include <charconv>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
 #include <limits>
 
 namespace kelp::sph {
@@ -17,14 +13,6 @@ namespace {
 constexpr Real kSurfaceFraction = 0.5;           // S = 1/2 defines the free surface
 constexpr Real kScanStepPerDp = 0.25;            // elevation scan step, in dp
 constexpr Real kBisectionTolerancePerDp = 1e-6;  // elevation refinement, in dp
-
-std::string format_value(Real v) {
-  if (std::isnan(v))
-    return "nan";
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
 
 }  // namespace
 
@@ -250,112 +238,7 @@ Real GaugeSampler<D>::elevation(const Vec<D>& x_in) const {
 
 // --- recorder ------------------------------------------------------------------------------
 
-template <int D>
-std::string GaugeRecorder<D>::header(GaugeQuantity q) {
-  switch (q) {
-    case GaugeQuantity::Velocity:
-      return D == 2 ? "time_s,vx_m_s,vz_m_s" : "time_s,vx_m_s,vy_m_s,vz_m_s";
-    case GaugeQuantity::Pressure:
-      return "time_s,p_Pa";
-    case GaugeQuantity::Elevation:
-      return "time_s,surface_z_m";
-  }
-  return "";
-}
-
-template <int D>
-GaugeRecorder<D>::GaugeRecorder(const std::string& dir, std::vector<GaugeSpec<D>> gauges,
-                                const FluidModel<D>& model, const Domain<D>& domain)
-    : gauges_(std::move(gauges)), sampler_(model, domain) {
-  for (std::size_t g = 0; g < gauges_.size(); ++g) {
-    for (std::size_t h = 0; h < g; ++h) {
-      if (gauges_[h].name == gauges_[g].name)
-        throw std::invalid_argument("gauge name '" + gauges_[g].name + "' is used twice");
-    }
-  }
-  for (const GaugeSpec<D>& g : gauges_) {
-    const std::string path = (std::filesystem::path(dir) / ("gauge_" + g.name + ".csv")).string();
-    std::FILE* f = std::fopen(path.c_str(), "w");
-    if (f == nullptr) {
-      const std::string why = std::strerror(errno);
-      for (std::FILE* open : files_)
-        std::fclose(open);
-      files_.clear();
-      throw GaugeOutputError("cannot open '" + path + "': " + why);
-    }
-    files_.push_back(f);
-    paths_.push_back(path);
-    last_.push_back(std::numeric_limits<Real>::quiet_NaN());
-    const std::string head = header(g.quantity) + "\n";
-    if (std::fputs(head.c_str(), f) < 0 || std::fflush(f) != 0)
-      throw GaugeOutputError("cannot write '" + path + "': " + std::strerror(errno));
-  }
-}
-
-template <int D>
-GaugeRecorder<D>::~GaugeRecorder() {
-  for (std::FILE* f : files_)
-    std::fclose(f);
-}
-
-template <int D>
-void GaugeRecorder<D>::sample(std::size_t g, Real t) {
-  const GaugeSpec<D>& spec = gauges_[g];
-  std::string row = format_value(t);
-  switch (spec.quantity) {
-    case GaugeQuantity::Velocity: {
-      const Vec<D> v = sampler_.velocity(spec.point);
-      for (int k = 0; k < D; ++k)
-        row += "," + format_value(v[k]);
-      break;
-    }
-    case GaugeQuantity::Pressure:
-      row += "," + format_value(sampler_.pressure(spec.point));
-      break;
-    case GaugeQuantity::Elevation:
-      row += "," + format_value(sampler_.elevation(spec.point));
-      break;
-  }
-  row += '\n';
-  if (std::fputs(row.c_str(), files_[g]) < 0 || std::fflush(files_[g]) != 0)
-    throw GaugeOutputError("cannot write '" + paths_[g] + "': " + std::strerror(errno));
-  last_[g] = t;
-}
-
-template <int D>
-void GaugeRecorder<D>::record(Real t, const ParticleSet<D>& p) {
-  bool bound = false;
-  for (std::size_t g = 0; g < gauges_.size(); ++g) {
-    // Due: never sampled, interval 0, or t has reached the next multiple of the interval
-    // after the last sample (a relative 1e-9 slack absorbs round-off of summed step times).
-    const Real interval = gauges_[g].interval;
-    bool due = std::isnan(last_[g]) || interval <= 0;
-    if (!due) {
-      const Real next = (std::floor(last_[g] / interval + 1e-9) + 1.0) * interval;
-      due = t >= next - 1e-9 * interval;
-    }
-    if (!due)
-      continue;
-    if (!bound) {
-      sampler_.bind(p);
-      bound = true;
-    }
-    sample(g, t);
-  }
-}
-
-template <int D>
-void GaugeRecorder<D>::record_all(Real t, const ParticleSet<D>& p) {
-  if (gauges_.empty())
-    return;
-  sampler_.bind(p);
-  for (std::size_t g = 0; g < gauges_.size(); ++g)
-    sample(g, t);
-}
-
 template class GaugeSampler<2>;
 template class GaugeSampler<3>;
-template class GaugeRecorder<2>;
-template class GaugeRecorder<3>;
 
 }  // namespace kelp::sph

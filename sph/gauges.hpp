@@ -1,6 +1,6 @@
 // In-run gauges of the SPH fluid: velocity and pressure at a point and the free-surface elevation
-// on a vertical line, by kernel interpolation over the fluid particles, and a CSV recorder that
-// samples them during a run (one CSV per gauge). Definitions: docs/SPH.md, "Gauges".
+// on a vertical line, by kernel interpolation over the fluid particles (the run's recorder that
+// writes them is app/gauge_recorder.hpp). Definitions: docs/SPH.md, "Gauges".
 #pragma once
 
 #include <array>
@@ -81,47 +81,6 @@ class GaugeSampler {
   std::vector<Vec<D>> vel_;
   std::vector<Real> vol_;
   std::vector<Real> press_;
-};
-
-// Thrown when a gauge file cannot be written; names the path and the reason.
-class GaugeOutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// Records gauges to DIR/gauge_<name>.csv, one file per gauge, header with units:
-//   velocity:  time_s,vx_m_s,vz_m_s (2D) / time_s,vx_m_s,vy_m_s,vz_m_s (3D)
-//   pressure:  time_s,p_Pa
-//   elevation: time_s,surface_z_m   (absolute height of the free surface)
-// Each row is written whole and flushed; values print with round-trip precision, NaN as "nan".
-template <int D>
-class GaugeRecorder {
- public:
-  GaugeRecorder(const std::string& dir, std::vector<GaugeSpec<D>> gauges,
-                const FluidModel<D>& model, const Domain<D>& domain);
-  ~GaugeRecorder();
-  GaugeRecorder(const GaugeRecorder&) = delete;
-  GaugeRecorder& operator=(const GaugeRecorder&) = delete;
-
-  // Samples every gauge that is due at time t: at its first call, then at the first call at or
-  // after each multiple of its interval (interval 0: every call). The row carries the actual
-  // time t. Binds the sampler only when some gauge is due.
-  void record(Real t, const ParticleSet<D>& p);
-  // Samples every gauge now, due or not (e.g. the final state).
-  void record_all(Real t, const ParticleSet<D>& p);
-
-  const std::vector<GaugeSpec<D>>& gauges() const { return gauges_; }
-  const std::vector<std::string>& paths() const { return paths_; }
-  static std::string header(GaugeQuantity q);
-
- private:
-  void sample(std::size_t g, Real t);
-
-  std::vector<GaugeSpec<D>> gauges_;
-  GaugeSampler<D> sampler_;
-  std::vector<std::string> paths_;
-  std::vector<std::FILE*> files_;
-  std::vector<Real> last_;  // time of the last sample (NaN: never)
 };
 
 }  // namespace kelp::sph

@@ -121,26 +121,6 @@ void PistonWavemakerDriver<D>::move_to(Real t, StepStage, const Rates<D>& latest
   last_call_ = t;
 }
 
-template <int D>
-void PistonWavemakerDriver<D>::write_csv(const std::string& path) const {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f)
-    throw std::runtime_error("PistonWavemakerDriver: cannot write " + path);
-  // World axes: a 2D flume lies in x-z and its force is per metre of width.
-  std::fprintf(f, "%s\n",
-               D == 3 ? "time_s,X_m,velocity_m_s,force_time_s,force_x_N,force_y_N,force_z_N,"
-                        "absorption_X_m,absorption_eta_error_m"
-                      : "time_s,X_m,velocity_m_s,force_time_s,force_x_N_per_m,force_z_N_per_m,"
-                        "absorption_X_m,absorption_eta_error_m");
-  for (const auto& s : record_) {
-    std::fprintf(f, "%.9g,%.9g,%.9g,%.9g", s.t, s.displacement, s.velocity, s.force_time);
-    for (int a = 0; a < D; ++a)
-      std::fprintf(f, ",%.9g", s.force[a]);
-    std::fprintf(f, ",%.9g,%.9g\n", s.correction, s.eta_error);
-  }
-  std::fclose(f);
-}
-
 template class PistonWavemakerDriver<2>;
 template class PistonWavemakerDriver<3>;
 

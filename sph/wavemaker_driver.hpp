@@ -79,9 +79,6 @@ class PistonWavemakerDriver : public BoundaryDriver<D> {
   void move_to(Real t, StepStage stage, const Rates<D>& latest, ParticleSet<D>& p) override;
 
   const std::vector<PaddleSample<D>>& record() const { return record_; }
-  // CSV with a header: time_s, X_m, velocity_m_s, force_time_s, then the force components:
-  // 2D force_x_N_per_m, force_z_N_per_m (the x-z plane); 3D force_x_N, force_y_N, force_z_N.
-  void write_csv(const std::string& path) const;
   int group() const { return group_; }
   const hydro::PaddleMotion& motion() const { return *motion_; }
 

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "app/gauge_recorder.hpp"
 #include "sph/gauges.hpp"
 #include "sph/geometry.hpp"
 
@@ -176,7 +177,7 @@ TEST(Gauges, RecorderWritesOneCsvPerGaugeAtItsInterval) {
         {"eta", GaugeQuantity::Elevation, Vec<2>(0.1, 0.0), 0.1},
         {"u", GaugeQuantity::Velocity, Vec<2>(0.1, 0.05), 0.25},
     };
-    GaugeRecorder<2> rec(dir, specs, tank.model, tank.domain);
+    kelp::app::GaugeRecorder<2> rec(dir, specs, tank.model, tank.domain);
     for (int k = 0; k <= 10; ++k)
       rec.record(0.05 * k, tank.p);  // t = 0 .. 0.5
   }

@@ -1,0 +1,42 @@
+// A run's gauges: samples the case's gauges (sph/gauges.hpp) at their intervals and writes
+// DIR/gauge_<name>.csv, one file per gauge, header with units, through io::CsvTable:
+//   velocity:  time_s,vx_m_s,vz_m_s (2D) / time_s,vx_m_s,vy_m_s,vz_m_s (3D)
+//   pressure:  time_s,p_Pa
+//   elevation: time_s,surface_z_m   (absolute height of the free surface)
+// Each row is written whole and flushed; values print with round-trip precision, NaN as "nan".
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/csv_table.hpp"
+#include "sph/gauges.hpp"
+
+namespace kelp::app {
+
+template <int D>
+class GaugeRecorder {
+ public:
+  // Creates the files. Throws io::OutputError, std::invalid_argument for a name used twice.
+  GaugeRecorder(const std::string& dir, std::vector<sph::GaugeSpec<D>> gauges,
+                const sph::FluidModel<D>& model, const sph::Domain<D>& domain);
+
+  // Samples every gauge that is due at time t: at its first call, then at the first call at or
+  // after each multiple of its interval (interval 0: every call). The row carries the actual
+  // time t. Binds the sampler only when some gauge is due. Throws io::OutputError.
+  void record(sph::Real t, const sph::ParticleSet<D>& p);
+
+  const std::vector<sph::GaugeSpec<D>>& gauges() const { return gauges_; }
+  static std::vector<std::string> columns(sph::GaugeQuantity q);
+
+ private:
+  void sample(std::size_t g, sph::Real t);
+
+  std::vector<sph::GaugeSpec<D>> gauges_;
+  sph::GaugeSampler<D> sampler_;
+  std::vector<std::unique_ptr<io::CsvTable>> files_;
+  std::vector<sph::Real> last_;  // time of the last sample (NaN: never)
+};
+
+}  // namespace kelp::app
