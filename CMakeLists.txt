@@ -41,6 +41,7 @@ add_subdirectory(bench)
 # their headers and a CMake package (find_package(kelp)), the kelp and kelp-post programs, the
 # cases and the docs.
 install(TARGETS kelp_warnings EXPORT kelpTargets)
+install(DIRECTORY common/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kelp/common FILES_MATCHING PATTERN "*.hpp")
 install(EXPORT kelpTargets NAMESPACE kelp:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kelp)
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cmake/kelpConfig.cmake.in ${PROJECT_BINARY_DIR}/kelpConfig.cmake

@@ -57,7 +57,7 @@ void print_scene_extras(const casefile::CaseSpec& spec, const sph::Scene<D>& sce
       out << "    Biesel H/S0 = " << r.transfer() << ", stroke S0 = " << r.stroke()
           << " m (peak to peak)";
       if (r.order() == hydro::WaveOrder::Second) {
-        out << ", 2nd-order paddle term (" << hydro::to_string(r.second_order_theory())
+        out << ", 2nd-order paddle term (" << word_of(r.second_order_theory())
             << ") X2 = " << r.second_order_sin_amplitude() << " sin 2wt + "
             << r.second_order_cos_amplitude() << " cos 2wt m";
       }
@@ -149,8 +149,8 @@ void fluid_info(const casefile::CaseSpec& spec, std::ostream& out) {
       << " MiB each, fluid.h5 ~ " << frames * frame_bytes / kMiB << " MiB\n";
   for (const sph::GaugeSpec<D>& gs : scene.gauges) {
     const Eigen::Vector3d x = sph::to_world<D>(gs.point);
-    out << "  gauge '" << gs.name << "': " << sph::to_string(gs.quantity) << " at (" << x.x()
-        << ", " << x.y() << ", " << x.z() << ") m, "
+    out << "  gauge '" << gs.name << "': " << word_of(gs.quantity) << " at (" << x.x() << ", "
+        << x.y() << ", " << x.z() << ") m, "
         << (gs.interval > 0 ? "every " + casefile::format_real(gs.interval) + " s"
                             : std::string("every step"))
         << " -> gauge_" << gs.name << ".csv\n";

@@ -147,8 +147,7 @@ std::vector<double> coupling_row(const coupling::CouplingRecord& r) {
 template <int D>
 class AfterStep : public sph::StepModifier<D> {
  public:
-  AfterStep(GaugeRecorder<D>& gauges, const RunScene& scene)
-      : gauges_(gauges), scene_(scene) {}
+  AfterStep(GaugeRecorder<D>& gauges, const RunScene& scene) : gauges_(gauges), scene_(scene) {}
   void after_step(sph::Real t_new, sph::Real /*dt*/, sph::ParticleSet<D>& p) override {
     gauges_.record(t_new, p);
     if (progress)
@@ -199,15 +198,13 @@ class FluidScene : public RunScene {
                        {"c0", model.c0},           {"rho0", model.opt.rho0},
                        {"gamma", model.opt.gamma}, {"h_swl", model.opt.h_swl},
                        {"cfl", model.opt.cfl}};
-    info.text_attributes = {{"kernel", sph::to_string(model.opt.kernel)},
-                            {"scheme", sph::to_string(model.opt.scheme)},
-                            {"viscosity", sph::to_string(model.opt.viscosity)},
-                            {"turbulence", sph::to_string(model.opt.turbulence)},
-                            {"diffusion", sph::to_string(model.opt.diffusion)},
-                            {"case_file", spec.file}};
+    info.text_attributes = {
+        {"kernel", word_of(model.opt.kernel)},       {"scheme", word_of(model.opt.scheme)},
+        {"viscosity", word_of(model.opt.viscosity)}, {"turbulence", word_of(model.opt.turbulence)},
+        {"diffusion", word_of(model.opt.diffusion)}, {"case_file", spec.file}};
     output_ = std::make_unique<io::SphOutput>(options.output_dir, spec.name, info);
-    gauges_ = std::make_unique<GaugeRecorder<D>>(options.output_dir, scene.gauges, model,
-                                                 sim_->domain());
+    gauges_ =
+        std::make_unique<GaugeRecorder<D>>(options.output_dir, scene.gauges, model, sim_->domain());
     // Coupled stems: results.h5 / <stem>_tip.csv (io/RunOutput) and <stem>_coupling.csv.
     if (!assembly_.stems.empty()) {
       std::vector<io::StemOutputInfo> infos;
@@ -215,9 +212,9 @@ class FluidScene : public RunScene {
         infos.push_back(stem_output_info(stem));
       stem_output_ = std::make_unique<io::RunOutput>(options.output_dir, spec.name, infos);
       for (const CaseStem& c : assembly_.stems) {
-        coupling_csv_.push_back(std::make_unique<io::CsvTable>(
-            options.output_dir + "/" + c.stem.name + "_coupling.csv", kCouplingColumns,
-            kCouplingDigits));
+        coupling_csv_.push_back(
+            std::make_unique<io::CsvTable>(options.output_dir + "/" + c.stem.name + "_coupling.csv",
+                                           kCouplingColumns, kCouplingDigits));
         written_records_.push_back(0);
       }
     }

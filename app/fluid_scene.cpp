@@ -22,28 +22,6 @@ std::string coupling_where(const casefile::CaseSpec& spec, const casefile::StemC
          "\">: ";
 }
 
-// The case's <coupling> as the coupling library's options.
-coupling::CouplingOptions coupling_options(const casefile::StemCouplingSpec& k) {
-  using casefile::StemCouplingSpec;
-  coupling::CouplingOptions o;
-  o.particles.envelope_diameter = k.envelope ? *k.envelope : 0.0;
-  o.particles.lattice = k.lattice == StemCouplingSpec::Lattice::Cylindrical
-                            ? coupling::StemLattice::Cylindrical
-                            : coupling::StemLattice::Cartesian;
-  o.particles.fill = k.fill == StemCouplingSpec::Fill::Shell ? coupling::StemFill::Shell
-                                                             : coupling::StemFill::Solid;
-  o.particles.shell_rings = k.shell_rings;
-  o.stages = k.stages == StemCouplingSpec::Stages::EachStage
-                 ? coupling::StageCoupling::EachStage
-                 : coupling::StageCoupling::CorrectorOnly;
-  o.added_mass_coefficient = k.added_mass;
-  o.added_mass_filter_time = k.filter_time;
-  o.rotational_added_inertia = true;
-  o.hydrostatic_split = k.hydrostatic == StemCouplingSpec::Hydrostatic::Exact;
-  o.fluid_averaged_density = k.density == StemCouplingSpec::Density::FluidAverage;
-  return o;
-}
-
 template <int D>
 sph::Scene<D> build(const casefile::CaseSpec& spec) {
   if (!spec.fluid)
@@ -65,7 +43,7 @@ std::vector<CaseStem> attach_case_stems(const casefile::CaseSpec& spec, sph::Sce
     const std::string where = coupling_where(spec, stem);
     CaseStem c;
     coupling::StemToAttach a;
-    a.options = coupling_options(stem.coupling);
+    a.options = stem.coupling.options;
     a.group = kStemGroupBase + static_cast<int>(k);
     c.stem = build_stem_chain(
         spec, stem, nullptr,

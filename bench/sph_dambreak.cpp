@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   std::printf(
       "kelp SPH benchmark %s: dp = %g m, kernel %s, scheme %s, %d steps, %s pass, neighbour "
       "skin %g (x 2h)\n",
-      case_path.c_str(), opt.dp, to_string(opt.kernel), to_string(opt.scheme), steps,
+      case_path.c_str(), opt.dp, kelp::word_of(opt.kernel), kelp::word_of(opt.scheme), steps,
       opt.deterministic ? "deterministic" : "default (pair-once)", opt.neighbour_skin);
   const int max_threads = omp_get_max_threads();
   for (int threads : {1, 2}) {

@@ -41,10 +41,9 @@ int main(int argc, char** argv) {
       "dp = %g m (H/dp = %.1f, h/dp = %.1f), coefsound %g, alpha %g, %s, order %s, "
       "L = %.4f m\n",
       c.dp, flume::kHeight / c.dp, flume::kDepth / c.dp, c.coefsound, c.alpha,
-      sph::to_string(c.scheme), hydro::to_string(c.order), w.wavelength());
+      kelp::word_of(c.scheme), hydro::to_string(c.order), w.wavelength());
   const auto r = flume::run_flume<2>(c);
-  std::printf("boundary %s, viscosity %s\n", sph::to_string(c.boundary),
-              sph::to_string(c.viscosity));
+  std::printf("boundary %s, viscosity %s\n", kelp::word_of(c.boundary), kelp::word_of(c.viscosity));
   std::printf("particles %zu, steps %ld, wall %.1f s\n", r.particles, r.steps, r.wall_s);
   const double eta2 = w.eta(0, 0) - 0.5 * flume::kHeight;  // bound 2nd-harmonic amplitude
   std::printf("Stokes: H %.4f crest %.4f trough %.4f eta2 %.4f u_amp(0.175) %.4f\n", flume::kHeight,

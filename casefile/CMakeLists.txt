@@ -5,7 +5,7 @@ add_library(kelp_casefile
   reference.cpp
 )
 kelp_module(kelp_casefile casefile)
-target_link_libraries(kelp_casefile PUBLIC kelp_multibody kelp_sph Eigen3::Eigen PRIVATE kelp_warnings tinyxml2::tinyxml2)
+target_link_libraries(kelp_casefile PUBLIC kelp_multibody kelp_sph kelp_coupling Eigen3::Eigen PRIVATE kelp_warnings tinyxml2::tinyxml2)
 
 # Prints the format reference generated from the schema: regenerate docs/FORMAT.md with
 #   build/casefile/kelp-format-reference > docs/FORMAT.md

@@ -8,6 +8,10 @@
 
 #include <Eigen/Core>
 
+#include "common/option_words.hpp"
+#include "coupling/coupled_stem.hpp"
+#include "hydro/flow_field.hpp"
+#include "hydro/morison_load.hpp"
 #include "multibody/rod.hpp"
 #include "sph/scene.hpp"
 
@@ -32,27 +36,10 @@ struct InitialVelocitySpec {
   Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  // unit, normal to the stem
 };
 
-// How a stem in a 3D <fluid> scene is coupled to the fluid (<coupling>, docs/COUPLING.md).
-// Defaults are those of coupling::StemParticleOptions and coupling::StemTankSpec.
+// How a stem in a 3D <fluid> scene is coupled to the fluid (<coupling>, docs/COUPLING.md): the
+// coupling library's options, defaults included (particles.envelope_diameter 0: the stem's D).
 struct StemCouplingSpec {
-  enum class Lattice { Cartesian, Cylindrical };
-  enum class Fill { Filled, Shell };
-  enum class Stages { CorrectorOnly, EachStage };
-  std::optional<double> envelope;  // [m] diameter the fluid sees; absent: the stem's D
-  Lattice lattice = Lattice::Cartesian;
-  Fill fill = Fill::Filled;
-  int shell_rings = 3;         // rings kept by Fill::Shell
-  double added_mass = 1.0;     // [-] artificial added mass / (rho0 A_section l); 0: off
-  double filter_time = 0.005;  // [s] smoothing time of the added mass's acceleration
-  Stages stages = Stages::CorrectorOnly;
-  // The still-water part of the pressure force: from the particle sums, or exact (the
-  // hydrostatic split of coupling/hydrostatic_split.hpp).
-  enum class Hydrostatic { Particles, Exact };
-  Hydrostatic hydrostatic = Hydrostatic::Particles;
-  // The stem particles' density: the DBC continuity update, or averaged from the fluid around
-  // them at every placement (coupling/boundary_pressure.hpp, Adami et al. 2012).
-  enum class Density { Continuity, FluidAverage };
-  Density density = Density::Continuity;
+  coupling::CouplingOptions options;
   int line = 0;  // line of <coupling>; 0 when absent (all defaults)
 };
 
@@ -85,7 +72,7 @@ struct WavesSpec {
 
 // Horizontal current U(t) f(z), U(t) = speed + amplitude sin(2 pi t / period + phase).
 struct CurrentSpec {
-  enum class Profile { Uniform, Power };
+  using Profile = hydro::CurrentParams::Profile;
   double depth = 0.0;                                    // h [m]
   double speed = 0.0;                                    // U0 [m/s]
   double amplitude = 0.0;                                // U1 [m/s]
@@ -107,7 +94,7 @@ struct VelocityRecordSpec {
 
 // Reduced-order hydrodynamics: Morison forces and buoyancy in a prescribed flow.
 struct HydrodynamicsSpec {
-  enum class DragLaw { Constant, LuharNepf };
+  using DragLaw = hydro::MorisonParams::DragLaw;
   double fluid_density = 1000.0;  // [kg/m^3]
   DragLaw drag = DragLaw::LuharNepf;
   double cd = 1.95;  // constant C_D [-]
@@ -132,6 +119,9 @@ struct RunSpec {
   double output_interval = 0.0;     // [s]
   double static_tolerance = 1e-10;  // static: converged when max speed * T1 < tol * L
 };
+constexpr std::array<OptionWord<RunSpec::Mode>, 2> option_words(RunSpec::Mode) {
+  return {{{RunSpec::Mode::Dynamic, "dynamic"}, {RunSpec::Mode::Static, "static"}}};
+}
 
 struct CaseSpec {
   std::string file;  // path of the case file (for messages)

@@ -730,8 +730,7 @@ StemCaseSpec build_stem(const Node& n) {
                         : r.youngs_modulus / (2.0 * (1.0 + real_at(n, "poisson_ratio")));
   r.density = real_at(n, "density");
   r.segments = static_cast<int>(int_at(n, "segments"));
-  r.joints = str_at(n, "joints") == "segment_ends" ? mb::JointPlacement::SegmentEnds
-                                                   : mb::JointPlacement::Hencky;
+  r.joints = checked_value_of<mb::JointPlacement>(str_at(n, "joints"));
   r.base = vec_at(n, "base");
   r.direction = vec_at(n, "direction");
   r.damping_time = real_at(n, "damping_time");
@@ -754,24 +753,18 @@ StemCaseSpec build_stem(const Node& n) {
       v.direction = vec_at(*c, "direction");
       s.initial_velocity = v;
     } else if (tag == "coupling") {
-      StemCouplingSpec& k = s.coupling;
+      coupling::CouplingOptions& k = s.coupling.options;
       if (c->given("envelope"))
-        k.envelope = real_at(*c, "envelope");
-      k.lattice = str_at(*c, "lattice") == "cylindrical" ? StemCouplingSpec::Lattice::Cylindrical
-                                                         : StemCouplingSpec::Lattice::Cartesian;
-      k.fill = str_at(*c, "fill") == "shell" ? StemCouplingSpec::Fill::Shell
-                                             : StemCouplingSpec::Fill::Filled;
-      k.shell_rings = static_cast<int>(int_at(*c, "shell_rings"));
-      k.added_mass = real_at(*c, "added_mass");
-      k.filter_time = real_at(*c, "filter_time");
-      k.stages = str_at(*c, "stages") == "each_stage" ? StemCouplingSpec::Stages::EachStage
-                                                      : StemCouplingSpec::Stages::CorrectorOnly;
-      k.hydrostatic = str_at(*c, "hydrostatic") == "exact"
-                          ? StemCouplingSpec::Hydrostatic::Exact
-                          : StemCouplingSpec::Hydrostatic::Particles;
-      k.density = str_at(*c, "density") == "fluid_average" ? StemCouplingSpec::Density::FluidAverage
-                                                           : StemCouplingSpec::Density::Continuity;
-      k.line = c->line;
+        k.particles.envelope_diameter = real_at(*c, "envelope");
+      k.particles.lattice = checked_value_of<coupling::StemLattice>(str_at(*c, "lattice"));
+      k.particles.fill = checked_value_of<coupling::StemFill>(str_at(*c, "fill"));
+      k.particles.shell_rings = static_cast<int>(int_at(*c, "shell_rings"));
+      k.added_mass_coefficient = real_at(*c, "added_mass");
+      k.added_mass_filter_time = real_at(*c, "filter_time");
+      k.stages = checked_value_of<coupling::StageCoupling>(str_at(*c, "stages"));
+      k.hydrostatic = checked_value_of<coupling::StemHydrostatics>(str_at(*c, "hydrostatic"));
+      k.density = checked_value_of<coupling::StemDensity>(str_at(*c, "density"));
+      s.coupling.line = c->line;
     }
   }
   return s;
@@ -780,8 +773,7 @@ StemCaseSpec build_stem(const Node& n) {
 HydrodynamicsSpec build_hydrodynamics(const Node& n, const std::string& file) {
   HydrodynamicsSpec h;
   h.fluid_density = real_at(n, "fluid_density");
-  h.drag = str_at(n, "drag") == "constant" ? HydrodynamicsSpec::DragLaw::Constant
-                                           : HydrodynamicsSpec::DragLaw::LuharNepf;
+  h.drag = checked_value_of<HydrodynamicsSpec::DragLaw>(str_at(n, "drag"));
   h.cd = real_at(n, "cd");
   h.cf = real_at(n, "cf");
   h.ca = real_at(n, "ca");
@@ -803,8 +795,7 @@ HydrodynamicsSpec build_hydrodynamics(const Node& n, const std::string& file) {
       cs.period = real_at(*c, "period");
       cs.phase = real_at(*c, "phase");
       cs.direction = vec_at(*c, "direction");
-      cs.profile = str_at(*c, "profile") == "power" ? CurrentSpec::Profile::Power
-                                                    : CurrentSpec::Profile::Uniform;
+      cs.profile = checked_value_of<CurrentSpec::Profile>(str_at(*c, "profile"));
       cs.exponent = real_at(*c, "exponent");
       h.current = cs;
     } else if (tag == "velocity_record") {
@@ -884,27 +875,23 @@ sph::FluidSceneSpec build_fluid(const Node& n, const std::string& file) {
   f.dp = std::get<double>(n.values.at("dp"));
   const auto word = [&](const char* a) { return std::get<std::string>(n.values.at(a)); };
   const auto real = [&](const char* a) { return std::get<double>(n.values.at(a)); };
-  f.kernel = word("kernel") == "cubic_spline" ? sph::Kernel::CubicSpline : sph::Kernel::Wendland;
+  f.kernel = checked_value_of<sph::Kernel>(word("kernel"));
   f.coefh = real("coefh");
   f.rho0 = real("rho0");
   f.gamma = real("gamma");
   f.coefsound = real("coefsound");
   f.c0 = optional_real<double>(n, "c0");
   f.h_swl = optional_real<double>(n, "h_swl");
-  f.viscosity =
-      word("viscosity") == "laminar" ? sph::Viscosity::Laminar : sph::Viscosity::Artificial;
+  f.viscosity = checked_value_of<sph::Viscosity>(word("viscosity"));
   f.alpha = real("alpha");
   f.nu = real("nu");
-  f.turbulence = word("turbulence") == "sps" ? sph::Turbulence::Sps : sph::Turbulence::None;
-  const std::string diffusion = word("diffusion");
-  f.diffusion = diffusion == "molteni" ? sph::DensityDiffusion::Molteni
-                : diffusion == "none"  ? sph::DensityDiffusion::None
-                                       : sph::DensityDiffusion::Fourtakas;
+  f.turbulence = checked_value_of<sph::Turbulence>(word("turbulence"));
+  f.diffusion = checked_value_of<sph::DensityDiffusion>(word("diffusion"));
   f.delta = real("delta");
-  f.scheme = word("scheme") == "verlet" ? sph::TimeScheme::Verlet : sph::TimeScheme::Symplectic;
+  f.scheme = checked_value_of<sph::TimeScheme>(word("scheme"));
   f.verlet_euler_every = static_cast<int>(std::get<long>(n.values.at("verlet_euler_every")));
   f.cfl = real("cfl");
-  f.boundary = word("boundary") == "mdbc" ? sph::BoundaryMethod::Mdbc : sph::BoundaryMethod::Dbc;
+  f.boundary = checked_value_of<sph::BoundaryMethod>(word("boundary"));
   f.deterministic = word("deterministic") == "true";
   f.neighbour_skin = real("neighbour_skin");
   for (const auto& c : n.children) {
@@ -957,15 +944,15 @@ sph::FluidSceneSpec build_fluid(const Node& n, const std::string& file) {
     } else if (tag == "gauge") {
       sph::GaugeSceneSpec g;
       g.name = name;
-      g.quantity = *sph::gauge_quantity_from_word(str_at(*c, "quantity"));
+      g.quantity = checked_value_of<sph::GaugeQuantity>(str_at(*c, "quantity"));
       g.point = vec_at(*c, "point");
       g.interval = real_at(*c, "interval");
       g.line = c->line;
       f.gauges.push_back(g);
     } else if (tag == "wavemaker") {
       sph::WavemakerSceneSpec w;
-      const bool regular = str_at(*c, "wave") == "regular";
-      w.wave = regular ? sph::WaveKind::Regular : sph::WaveKind::Jonswap;
+      w.wave = checked_value_of<sph::WaveKind>(str_at(*c, "wave"));
+      const bool regular = w.wave == sph::WaveKind::Regular;
       const char* needed[2] = {regular ? "height" : "hs", regular ? "period" : "tp"};
       for (const char* a : needed) {
         if (!c->given(a)) {
@@ -983,9 +970,7 @@ sph::FluidSceneSpec build_fluid(const Node& n, const std::string& file) {
                         "\" is not allowed with order=\"1\"; allowed: only with order=\"2\" "
                         "(it chooses the second-order paddle term's theory)");
         }
-        w.second_order = str_at(*c, "second_order") == "madsen"
-                             ? hydro::SecondOrderTheory::Madsen
-                             : hydro::SecondOrderTheory::Complete;
+        w.second_order = checked_value_of<hydro::SecondOrderTheory>(str_at(*c, "second_order"));
         w.height = real_at(*c, "height");
         w.period = real_at(*c, "period");
       } else {
@@ -1088,8 +1073,7 @@ CaseSpec build_case(const Node& root, const std::string& file) {
       spec.solver.max_order = static_cast<int>(int_at(*c, "max_order"));
       spec.solver.max_steps = int_at(*c, "max_steps");
     } else if (tag == "run") {
-      spec.run.mode =
-          str_at(*c, "mode") == "static" ? RunSpec::Mode::Static : RunSpec::Mode::Dynamic;
+      spec.run.mode = checked_value_of<RunSpec::Mode>(str_at(*c, "mode"));
       spec.run.end_time = real_at(*c, "end_time");
       spec.run.output_interval = real_at(*c, "output_interval");
       spec.run.static_tolerance = real_at(*c, "tolerance");

@@ -129,27 +129,6 @@ AttrDef optional_name(std::string doc) {
   return a;
 }
 
-const char* word_of(sph::Kernel k) {
-  return k == sph::Kernel::Wendland ? "wendland" : "cubic_spline";
-}
-const char* word_of(sph::Viscosity v) {
-  return v == sph::Viscosity::Artificial ? "artificial" : "laminar";
-}
-const char* word_of(sph::DensityDiffusion d) {
-  switch (d) {
-    case sph::DensityDiffusion::Fourtakas:
-      return "fourtakas";
-    case sph::DensityDiffusion::Molteni:
-      return "molteni";
-    case sph::DensityDiffusion::None:
-      return "none";
-  }
-  return "";
-}
-const char* word_of(sph::TimeScheme t) {
-  return t == sph::TimeScheme::Symplectic ? "symplectic" : "verlet";
-}
-
 // The SPH fluid scene: <fluid> and its children. Defaults come from sph::FluidOptions and the
 // scene structs (sph/scene.hpp). To add an element: one ElementDef here (parent "fluid"), one
 // field in sph::FluidSceneSpec, one branch in casefile/parser.cpp build_fluid().
@@ -173,7 +152,7 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
       required(integer("dimension", between(2, false, 3, false),
                        "2: a plane scene in x-z; 3: a 3D scene.")),
       required(real("dp", "m", greater_than(0.0), "Initial particle spacing.")),
-      with_default(word("kernel", {"wendland", "cubic_spline"},
+      with_default(word("kernel", words_of<sph::Kernel>(),
                         "Smoothing kernel: Wendland C2, or the cubic spline (with Monaghan's "
                         "tensile correction)."),
                    word_of(o.kernel)),
@@ -190,7 +169,7 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
       real("h_swl", "m", greater_than(0.0),
            "Still-water depth for c0. Absent: the height of the fluid at t = 0 (highest minus "
            "lowest fluid particle, plus dp)."),
-      with_default(word("viscosity", {"artificial", "laminar"},
+      with_default(word("viscosity", words_of<sph::Viscosity>(),
                         "artificial: Monaghan's artificial viscosity (alpha); laminar: Lo & "
                         "Shao's laminar viscosity (nu)."),
                    word_of(o.viscosity)),
@@ -198,19 +177,19 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
                    format_real(o.alpha)),
       with_default(real("nu", "m^2/s", at_least(0.0), "Kinematic viscosity (laminar)."),
                    format_real(o.nu)),
-      with_default(word("turbulence", {"none", "sps"},
+      with_default(word("turbulence", words_of<sph::Turbulence>(),
                         "sps: sub-particle-scale turbulence (Dalrymple & Rogers 2006, "
                         "DualSPHysics' Laminar+SPS): an eddy viscosity (0.12 dp)^2 times the "
                         "strain-rate magnitude and the SPS stress, added to the chosen viscosity "
                         "(usually laminar; docs/SPH.md); none: off."),
-                   o.turbulence == sph::Turbulence::Sps ? "sps" : "none"),
-      with_default(word("diffusion", {"fourtakas", "molteni", "none"},
+                   word_of(o.turbulence)),
+      with_default(word("diffusion", words_of<sph::DensityDiffusion>(),
                         "Density diffusion: Fourtakas et al. 2019 (hydrostatic-corrected), "
                         "Molteni & Colagrossi 2009, or none."),
                    word_of(o.diffusion)),
       with_default(real("delta", "", at_least(0.0), "Density diffusion coefficient."),
                    format_real(o.delta)),
-      with_default(word("scheme", {"symplectic", "verlet"},
+      with_default(word("scheme", words_of<sph::TimeScheme>(),
                         "Time integration: symplectic predictor-corrector or Verlet."),
                    word_of(o.scheme)),
       with_default(
@@ -219,14 +198,14 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
       with_default(
           real("cfl", "", between(0.0, true, 1.0, false), "CFL number of the variable time step."),
           format_real(o.cfl)),
-      with_default(word("boundary", {"dbc", "mdbc"},
+      with_default(word("boundary", words_of<sph::BoundaryMethod>(),
                         "Boundary condition: dbc, dynamic boundary particles (Crespo et al. "
                         "2007); mdbc, modified DBC (English et al. 2022): each boundary "
                         "particle takes the first-order corrected density of the fluid at its "
                         "ghost node mirrored across the wall surface of its <tank>, "
                         "<boundary_box> or <boundary_cylinder>, or across the front face of "
                         "the <wavemaker> paddle (docs/SPH.md)."),
-                   "dbc"),
+                   word_of(o.boundary)),
       with_default(word("deterministic", {"true", "false"},
                         "true: every particle sums its own pairs in a fixed order, bitwise "
                         "identical for any thread count (about 2x slower); false: each pair "
@@ -359,7 +338,7 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
       "sum V_j W = 1/2.";
   gauge.attrs = {
       name_attr("Gauge name, unique among gauges; used in the CSV file name."),
-      required(word("quantity", {"velocity", "pressure", "elevation"},
+      required(word("quantity", words_of<sph::GaugeQuantity>(),
                     "velocity [m/s], pressure [Pa] or elevation (absolute z of the free "
                     "surface) [m].")),
       required(vector3("point", "m", false, "Gauge position.")),
@@ -412,21 +391,21 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
       "h/dp = 20; docs/WAVES.md).";
   wm.attrs = {
       with_default(word("type", {"piston"}, "Paddle type."), "piston"),
-      with_default(word("wave", {"regular", "jonswap"},
+      with_default(word("wave", words_of<sph::WaveKind>(),
                         "regular: a Stokes wave of height 'height' and period 'period'; jonswap: "
                         "an irregular sea of spectrum hs, tp, gamma."),
-                   "regular"),
+                   word_of(sph::WavemakerSceneSpec{}.wave)),
       with_default(integer("order", between(1, false, 2, false),
                            "Regular waves: 1, Biesel only; 2, with the second-order paddle "
                            "term of theory 'second_order' (no spurious free second harmonic)."),
                    "2"),
-      with_default(word("second_order", {"complete", "madsen"},
+      with_default(word("second_order", words_of<hydro::SecondOrderTheory>(),
                         "Regular waves of order 2: the paddle term's theory. complete: the "
                         "complete second-order wavemaker theory with the evanescent modes "
                         "(Schaffer 1996, for one frequency); madsen: its long-wave limit "
                         "(Madsen 1971), 2.9 times too small a term at kh = 0.96, which leaves "
                         "a free second harmonic beating along the flume (docs/WAVES.md)."),
-                   "complete"),
+                   word_of(sph::WavemakerSceneSpec{}.second_order)),
       real("height", "m", greater_than(0.0), "Regular waves: wave height H (required)."),
       real("period", "s", greater_than(0.0), "Regular waves: wave period T (required)."),
       real("depth", "m", greater_than(0.0),
@@ -573,7 +552,7 @@ std::vector<ElementDef> build_schema() {
   run.occurs = Occurs::RequiredOnce;
   run.doc = "What to compute and for how long.";
   run.attrs = {
-      required(word("mode", {"dynamic", "static"},
+      required(word("mode", words_of<RunSpec::Mode>(),
                     "dynamic: time history from the initial state; static: run the damped "
                     "dynamics until the stems come to rest and report the equilibrium "
                     "(stems only; a <fluid> scene runs dynamic).")),
@@ -612,10 +591,10 @@ std::vector<ElementDef> build_schema() {
       required(real("density", "kg/m^3", greater_than(0.0), "Density of the stem material.")),
       required(integer("segments", between(1, false, 10000, false),
                        "Number N of rigid segments of the discrete chain.")),
-      with_default(word("joints", {"hencky", "segment_ends"},
+      with_default(word("joints", words_of<mb::JointPlacement>(),
                         "Spring placement. hencky: half-element base spring (2EI/l), tip "
                         "deflection error O(1/N^2); segment_ends: every spring EI/l, O(1/N)."),
-                   rod_defaults.joints == mb::JointPlacement::Hencky ? "hencky" : "segment_ends"),
+                   word_of(rod_defaults.joints)),
       required(vector3("base", "m", false, "Clamp point.")),
       required(vector3("direction", "", true,
                        "Direction from base to tip; nonzero, normalised on parse.")),
@@ -670,7 +649,7 @@ std::vector<ElementDef> build_schema() {
   initial_velocity.rules = {rule(K::PerpendicularToParent, "direction", "direction")};
   s.push_back(initial_velocity);
 
-  const StemCouplingSpec coupling_defaults;
+  const coupling::CouplingOptions coupling_defaults;
   ElementDef coupling;
   coupling.name = "coupling";
   coupling.parent = "stem";
@@ -685,41 +664,41 @@ std::vector<ElementDef> build_schema() {
            "Diameter of the cylinder of particles the fluid sees (>= diameter; e.g. 2 dp for a "
            "stem thinner than 2 dp). The chain keeps the structural section's EI and mass. "
            "Absent: the stem's diameter."),
-      with_default(word("lattice", {"cartesian", "cylindrical"},
+      with_default(word("lattice", words_of<coupling::StemLattice>(),
                         "Particles of a cross-section. cartesian: the fluid's lattice points "
                         "within the envelope (matches the displaced fluid when the base is on "
                         "a lattice corner, x = k dp); cylindrical: concentric rings (only for "
                         "envelope >> dp)."),
-                   "cartesian"),
-      with_default(word("fill", {"filled", "shell"},
+                   word_of(coupling_defaults.particles.lattice)),
+      with_default(word("fill", words_of<coupling::StemFill>(),
                         "filled: a solid cylinder of particles; shell: only the outer "
                         "shell_rings rings, the tip capped."),
-                   "filled"),
+                   word_of(coupling_defaults.particles.fill)),
       with_default(integer("shell_rings", between(1, false, 100, false),
                            "Rings (cartesian: layers of dp) kept by fill=\"shell\"."),
-                   format_int(coupling_defaults.shell_rings)),
+                   format_int(coupling_defaults.particles.shell_rings)),
       with_default(real("added_mass", "", at_least(0.0),
                         "Artificial added mass per segment, as a multiple of rho0 A_section l "
                         "(stabilises light stems; 0: off)."),
-                   format_real(coupling_defaults.added_mass)),
+                   format_real(coupling_defaults.added_mass_coefficient)),
       with_default(real("filter_time", "s", greater_than(0.0),
                         "Smoothing time of the acceleration the added mass acts on (dt << "
                         "filter_time << 1/omega_1 of the stem)."),
-                   format_real(coupling_defaults.filter_time)),
-      with_default(word("stages", {"corrector_only", "each_stage"},
+                   format_real(coupling_defaults.added_mass_filter_time)),
+      with_default(word("stages", words_of<coupling::StageCoupling>(),
                         "When the chain advances in a symplectic step. corrector_only: once, "
                         "under the mid-step force (exact momentum exchange); each_stage: at the "
                         "predictor and the corrector."),
-                   "corrector_only"),
-      with_default(word("hydrostatic", {"particles", "exact"},
+                   word_of(coupling_defaults.stages)),
+      with_default(word("hydrostatic", words_of<coupling::StemHydrostatics>(),
                         "The still-water part of the fluid's pressure force on the stem. "
                         "particles: all of it from the particle sums; exact: the particles "
                         "carry only the departure from the still-water pressure rho0 g (h_swl - "
                         "z) (bed at z = 0), the still-water part is integrated exactly over "
                         "each segment's wetted faces (the buoyancy a bent stem's kinks lose at "
                         "a coarse dp; docs/COUPLING.md, \"Hydrostatic split\")."),
-                   "particles"),
-      with_default(word("density", {"continuity", "fluid_average"},
+                   word_of(coupling_defaults.hydrostatic)),
+      with_default(word("density", words_of<coupling::StemDensity>(),
                         "The stem particles' density (hence pressure). continuity: DBC, the "
                         "continuity equation over their fluid neighbours, kept >= rho0; "
                         "fluid_average: set before every evaluation from the fluid around each "
@@ -727,7 +706,7 @@ std::vector<ElementDef> build_schema() {
                         "hydrostatic and inertial difference (Adami et al. 2012; a swaying "
                         "stem's DBC densities drift, docs/COUPLING.md). Not with "
                         "boundary=\"mdbc\"."),
-                   "continuity"),
+                   word_of(coupling_defaults.density)),
   };
   coupling.rules = {RuleDef{K::OnlyWhenWord, "shell_rings", "fill", "shell", ""}};
   s.push_back(coupling);
@@ -750,12 +729,11 @@ std::vector<ElementDef> build_schema() {
                     "morison: Morison-type forces from the prescribed flow kinematics.")),
       with_default(real("fluid_density", "kg/m^3", greater_than(0.0), "Density rho of the water."),
                    format_real(hydro_defaults.fluid_density)),
-      with_default(
-          word("drag", {"luhar_nepf", "constant"},
-               "Drag coefficient. luhar_nepf: C_D = max(1.95, 10 KC^(-1/3)) with KC = "
-               "U_w T / D from the flow's oscillation at each segment (1.95 in steady "
-               "flow); constant: C_D = cd."),
-          hydro_defaults.drag == HydrodynamicsSpec::DragLaw::LuharNepf ? "luhar_nepf" : "constant"),
+      with_default(word("drag", words_of<HydrodynamicsSpec::DragLaw>(),
+                        "Drag coefficient. luhar_nepf: C_D = max(1.95, 10 KC^(-1/3)) with KC = "
+                        "U_w T / D from the flow's oscillation at each segment (1.95 in steady "
+                        "flow); constant: C_D = cd."),
+                   word_of(hydro_defaults.drag)),
       with_default(real("cd", "", at_least(0.0), "Constant normal drag coefficient C_D."),
                    format_real(hydro_defaults.cd)),
       with_default(real("cf", "", at_least(0.0),
@@ -817,9 +795,9 @@ std::vector<ElementDef> build_schema() {
       with_default(vector3("direction", "", true,
                            "Flow direction, horizontal; nonzero, normalised on parse."),
                    format_vector(current_defaults.direction)),
-      with_default(word("profile", {"uniform", "power"},
+      with_default(word("profile", words_of<CurrentSpec::Profile>(),
                         "uniform: f = 1; power: f(z) = (z / depth)^exponent."),
-                   "uniform"),
+                   word_of(current_defaults.profile)),
       with_default(real("exponent", "", greater_than(0.0), "Power-law profile exponent."),
                    format_real(current_defaults.exponent)),
   };

@@ -50,13 +50,13 @@ std::vector<double> displaced_densities(const sph::ParticleSet<3>& p, const Stem
 
 // The options a scene does not admit for a stem.
 void check_options(const CouplingOptions& o, const sph::FluidModel<3>& fluid) {
-  if (fluid.opt.boundary == sph::BoundaryMethod::Mdbc && o.fluid_averaged_density) {
+  if (fluid.opt.boundary == sph::BoundaryMethod::Mdbc && o.density == StemDensity::FluidAverage) {
     throw std::invalid_argument(
         "density=\"fluid_average\" with the fluid's boundary=\"mdbc\": both set the stem "
         "particles' density; allowed: density=\"continuity\" with mdbc (the stem mirrors its "
         "ghost nodes), or boundary=\"dbc\"");
   }
-  if (o.hydrostatic_split) {
+  if (o.hydrostatic == StemHydrostatics::Exact) {
     const sph::Vec<3> g = fluid.opt.gravity;
     if (!(g.z() < 0.0) || g.head<2>().norm() > 1e-12 * std::abs(g.z())) {
       throw std::invalid_argument(
@@ -126,11 +126,11 @@ std::vector<AttachedStem> attach_stems(sph::ParticleSet<3>& p, const sph::FluidM
     // the segment frames (StemDriver::enable_mdbc_ghosts).
     if (fluid.opt.boundary == sph::BoundaryMethod::Mdbc)
       driver->enable_mdbc_ghosts(2.0 * fluid.h, p);
-    if (s.options.fluid_averaged_density) {
+    if (s.options.density == StemDensity::FluidAverage) {
       driver->enable_fluid_averaged_density(fluid.kernel, domain, fluid.eos,
                                             fluid.opt.gravity.cast<double>());
     }
-    if (s.options.hydrostatic_split) {
+    if (s.options.hydrostatic == StemHydrostatics::Exact) {
       driver->enable_hydrostatic_split(fluid.kernel, domain,
                                        {rho0, -fluid.opt.gravity.z(), fluid.opt.h_swl});
     }

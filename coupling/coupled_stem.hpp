@@ -24,6 +24,19 @@
 
 namespace kelp::coupling {
 
+// The still-water part of the fluid's pressure force on a stem: all from the particle sums, or
+// split off and integrated exactly (StemDriver::enable_hydrostatic_split); needs gravity -z.
+enum class StemHydrostatics { Particles, Exact };
+constexpr std::array<OptionWord<StemHydrostatics>, 2> option_words(StemHydrostatics) {
+  return {{{StemHydrostatics::Particles, "particles"}, {StemHydrostatics::Exact, "exact"}}};
+}
+// The stem particles' density: the continuity equation (DBC), or averaged from the fluid
+// (StemDriver::enable_fluid_averaged_density); not with mDBC.
+enum class StemDensity { Continuity, FluidAverage };
+constexpr std::array<OptionWord<StemDensity>, 2> option_words(StemDensity) {
+  return {{{StemDensity::Continuity, "continuity"}, {StemDensity::FluidAverage, "fluid_average"}}};
+}
+
 // How one stem is coupled (the case file's <coupling>, docs/COUPLING.md).
 struct CouplingOptions {
   StemParticleOptions particles;  // particles.dp is set to the fluid's dp
@@ -35,12 +48,8 @@ struct CouplingOptions {
   // With an added mass, also the envelope's rotational added inertia (same coefficient),
   // added to the segments' inertia and compensated with the filtered angular acceleration.
   bool rotational_added_inertia = true;
-  // The hydrostatic split (StemDriver::enable_hydrostatic_split) about the fluid's still
-  // water level h_swl; needs gravity along -z.
-  bool hydrostatic_split = false;
-  // The stem particles' density averaged from the fluid (StemDriver::
-  // enable_fluid_averaged_density) instead of the continuity equation; not with mDBC.
-  bool fluid_averaged_density = false;
+  StemHydrostatics hydrostatic = StemHydrostatics::Particles;  // Exact: about h_swl
+  StemDensity density = StemDensity::Continuity;
   double clearance = 0.0;  // [m] fluid removed within this distance of the stem surface
   bool held = false;       // StemDriver::held: a fixed cylinder of the same particles
 };

@@ -35,6 +35,10 @@ enum class StageCoupling {
   // (F^{n+1/2} - F^n) dt/2 per step (bounded, not accumulated).
   EachStage,
 };
+constexpr std::array<OptionWord<StageCoupling>, 2> option_words(StageCoupling) {
+  return {
+      {{StageCoupling::CorrectorOnly, "corrector_only"}, {StageCoupling::EachStage, "each_stage"}}};
+}
 
 // One chain advance as logged (every call that advances the chain).
 struct CouplingRecord {

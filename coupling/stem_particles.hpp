@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "common/option_words.hpp"
 #include "multibody/chain_model.hpp"
 #include "sph/particles.hpp"
 
@@ -16,6 +17,9 @@ namespace kelp::coupling {
 // How the cross-section is filled: every ring (a solid cylinder), or only the outer rings
 // (a shell; the tip cap stays solid over as many layers as the shell has rings).
 enum class StemFill { Solid, Shell };
+constexpr std::array<OptionWord<StemFill>, 2> option_words(StemFill) {
+  return {{{StemFill::Solid, "filled"}, {StemFill::Shell, "shell"}}};
+}
 
 // Where the particles of a cross-section sit.
 enum class StemLattice {
@@ -31,6 +35,9 @@ enum class StemLattice {
   // with 3 particles per ring are not symmetric (a spurious side force at D ~ 2 dp).
   Cylindrical,
 };
+constexpr std::array<OptionWord<StemLattice>, 2> option_words(StemLattice) {
+  return {{{StemLattice::Cartesian, "cartesian"}, {StemLattice::Cylindrical, "cylindrical"}}};
+}
 
 struct StemParticleOptions {
   double dp = 0.0;  // [m] particle spacing (the fluid's dp)

@@ -99,8 +99,10 @@ StemTank make_stem_tank(StemTankSpec spec) {
   coupling.added_mass_coefficient = spec.added_mass_coefficient;
   coupling.added_mass_filter_time = spec.added_mass_filter_time;
   coupling.rotational_added_inertia = spec.rotational_added_inertia;
-  coupling.hydrostatic_split = spec.hydrostatic_split;
-  coupling.fluid_averaged_density = spec.fluid_averaged_density;
+  coupling.hydrostatic =
+      spec.hydrostatic_split ? StemHydrostatics::Exact : StemHydrostatics::Particles;
+  coupling.density =
+      spec.fluid_averaged_density ? StemDensity::FluidAverage : StemDensity::Continuity;
   coupling.clearance = spec.clearance;
   coupling.held = spec.held_stem;
   StemToAttach stem;

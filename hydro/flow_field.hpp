@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "common/option_words.hpp"
 #include "hydro/wave_theory.hpp"
 
 namespace kelp::hydro {
@@ -66,6 +67,9 @@ struct CurrentParams {
   Profile profile = Profile::Uniform;
   double exponent = 1.0 / 7.0;  // power-law exponent [-]
 };
+constexpr std::array<OptionWord<CurrentParams::Profile>, 2> option_words(CurrentParams::Profile) {
+  return {{{CurrentParams::Profile::Uniform, "uniform"}, {CurrentParams::Profile::Power, "power"}}};
+}
 
 class UniformCurrent : public FlowField {
  public:

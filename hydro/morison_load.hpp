@@ -24,6 +24,7 @@
 
 #include <Eigen/Core>
 
+#include "common/option_words.hpp"
 #include "hydro/flow_field.hpp"
 #include "multibody/loads.hpp"
 
@@ -43,6 +44,10 @@ struct MorisonParams {
   double ca = 1.0;                  // added-mass coefficient C_A [-] (inertia coefficient 1 + C_A)
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // for buoyancy [m/s^2]; zero: none
 };
+constexpr std::array<OptionWord<MorisonParams::DragLaw>, 2> option_words(MorisonParams::DragLaw) {
+  return {{{MorisonParams::DragLaw::LuharNepf, "luhar_nepf"},
+           {MorisonParams::DragLaw::Constant, "constant"}}};
+}
 
 class MorisonLoad : public mb::Load {
  public:

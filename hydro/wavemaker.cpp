@@ -195,10 +195,6 @@ const char* to_string(WaveOrder order) {
   return order == WaveOrder::First ? "first" : "second";
 }
 
-const char* to_string(SecondOrderTheory theory) {
-  return theory == SecondOrderTheory::Complete ? "complete" : "madsen";
-}
-
 RegularPistonWavemaker::RegularPistonWavemaker(double height, double period, double depth,
                                                WaveOrder order, double ramp_periods, double g,
                                                double x_paddle, SecondOrderTheory theory)

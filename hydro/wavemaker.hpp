@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "common/option_words.hpp"
 #include "hydro/wave_theory.hpp"
 
 namespace kelp::hydro {
@@ -94,7 +95,9 @@ const char* to_string(WaveOrder order);
 // The second-order paddle term's theory (WaveOrder::Second): complete_piston_second_order or
 // madsen_piston_second_order.
 enum class SecondOrderTheory { Complete, Madsen };
-const char* to_string(SecondOrderTheory theory);
+constexpr std::array<OptionWord<SecondOrderTheory>, 2> option_words(SecondOrderTheory) {
+  return {{{SecondOrderTheory::Complete, "complete"}, {SecondOrderTheory::Madsen, "madsen"}}};
+}
 
 // Regular waves from a piston at rest position x_paddle:
 //   X(t) = r(t) (S0/2) sin(omega t) + r(t)^2 X2(t)   (X2 only for WaveOrder::Second)

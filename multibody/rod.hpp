@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "common/option_words.hpp"
+
 namespace kelp::mb {
 
 // Where the bending/torsion springs of the discrete chain sit.
@@ -18,6 +20,9 @@ enum class JointPlacement {
   // Joints at every segment end, every spring EI/l (base included): left Riemann sum, O(1/N).
   SegmentEnds,
 };
+constexpr std::array<OptionWord<JointPlacement>, 2> option_words(JointPlacement) {
+  return {{{JointPlacement::Hencky, "hencky"}, {JointPlacement::SegmentEnds, "segment_ends"}}};
+}
 
 // Cross-section of the stem. Only the solid circle exists today; a flat blade (b x t) will
 // add a second shape with its own area and second moments.

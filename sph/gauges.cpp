@@ -16,27 +16,6 @@ constexpr Real kBisectionTolerancePerDp = 1e-6;  // elevation refinement, in dp
 
 }  // namespace
 
-const char* to_string(GaugeQuantity q) {
-  switch (q) {
-    case GaugeQuantity::Velocity:
-      return "velocity";
-    case GaugeQuantity::Pressure:
-      return "pressure";
-    case GaugeQuantity::Elevation:
-      return "elevation";
-  }
-  return "?";
-}
-
-std::optional<GaugeQuantity> gauge_quantity_from_word(const std::string& word) {
-  for (GaugeQuantity q :
-       {GaugeQuantity::Velocity, GaugeQuantity::Pressure, GaugeQuantity::Elevation}) {
-    if (word == to_string(q))
-      return q;
-  }
-  return std::nullopt;
-}
-
 // --- sampler -------------------------------------------------------------------------------
 
 template <int D>

@@ -20,8 +20,11 @@ namespace kelp::sph {
 enum class GaugeQuantity { Velocity, Pressure, Elevation };
 
 // "velocity", "pressure", "elevation" (the words of the case file).
-const char* to_string(GaugeQuantity q);
-std::optional<GaugeQuantity> gauge_quantity_from_word(const std::string& word);
+constexpr std::array<OptionWord<GaugeQuantity>, 3> option_words(GaugeQuantity) {
+  return {{{GaugeQuantity::Velocity, "velocity"},
+           {GaugeQuantity::Pressure, "pressure"},
+           {GaugeQuantity::Elevation, "elevation"}}};
+}
 
 // One gauge. 2D: point = (x, z), the last axis is vertical in both dimensions.
 template <int D>

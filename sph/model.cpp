@@ -6,29 +6,6 @@
 
 namespace kelp::sph {
 
-const char* to_string(Kernel k) {
-  return k == Kernel::Wendland ? "Wendland" : "CubicSpline";
-}
-const char* to_string(DensityDiffusion d) {
-  switch (d) {
-    case DensityDiffusion::None:
-      return "None";
-    case DensityDiffusion::Molteni:
-      return "Molteni";
-    case DensityDiffusion::Fourtakas:
-      return "Fourtakas";
-  }
-  return "?";
-}
-const char* to_string(Viscosity v) {
-  return v == Viscosity::Artificial ? "Artificial" : "Laminar";
-}
-const char* to_string(TimeScheme s) {
-  return s == TimeScheme::Symplectic ? "Symplectic" : "Verlet";
-}
-const char* to_string(BoundaryMethod b) {
-  return b == BoundaryMethod::Dbc ? "Dbc" : "Mdbc";
-}
 const char* to_string(ParticleKind k) {
   switch (k) {
     case ParticleKind::Fluid:
@@ -66,8 +43,8 @@ FluidModel<D> make_fluid_model(const FluidOptions<D>& opt) {
   require(opt.boundary == BoundaryMethod::Dbc || opt.boundary == BoundaryMethod::Mdbc, "boundary",
           static_cast<Real>(static_cast<int>(opt.boundary)), "must be Dbc or Mdbc");
   require(opt.reorder_every >= 1, "reorder_every", opt.reorder_every, "must be >= 1");
-  require(opt.neighbour_skin >= 0 && opt.neighbour_skin <= 1, "neighbour_skin",
-          opt.neighbour_skin, "must be in [0, 1] (fraction of the support radius 2h)");
+  require(opt.neighbour_skin >= 0 && opt.neighbour_skin <= 1, "neighbour_skin", opt.neighbour_skin,
+          "must be in [0, 1] (fraction of the support radius 2h)");
   require(opt.dt_floor_fraction >= 0, "dt_floor_fraction", opt.dt_floor_fraction, "must be >= 0");
   Real c0 = 0;
   if (opt.c0) {

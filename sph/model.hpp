@@ -19,7 +19,9 @@ Vec<D> default_gravity() {
 // Sub-particle-scale turbulence model on top of the viscosity: None, or Sps (Dalrymple &
 // Rogers 2006, DualSPHysics' Laminar+SPS; sph/sps.hpp).
 enum class Turbulence { None, Sps };
-const char* to_string(Turbulence t);
+constexpr std::array<OptionWord<Turbulence>, 2> option_words(Turbulence) {
+  return {{{Turbulence::None, "none"}, {Turbulence::Sps, "sps"}}};
+}
 
 // What the user chooses. SI units throughout.
 template <int D>

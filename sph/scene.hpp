@@ -86,6 +86,9 @@ struct FluidOutputSpec {
 // and from its bed to the top of its walls), driven by a regular (Biesel 1st order; 2nd order
 // with the complete or Madsen's paddle term) or JONSWAP (1st order) motion.
 enum class WaveKind { Regular, Jonswap };
+constexpr std::array<OptionWord<WaveKind>, 2> option_words(WaveKind) {
+  return {{{WaveKind::Regular, "regular"}, {WaveKind::Jonswap, "jonswap"}}};
+}
 struct WavemakerSceneSpec {
   WaveKind wave = WaveKind::Regular;
   hydro::WaveOrder order = hydro::WaveOrder::Second;

@@ -12,10 +12,6 @@
 
 namespace kelp::sph {
 
-const char* to_string(Turbulence t) {
-  return t == Turbulence::Sps ? "Sps" : "None";
-}
-
 SpsConstants sps_constants(Real dp) {
   const Real delta = dp;  // filter width: the particle spacing (Dalrymple & Rogers 2006)
   const Real cs_delta = kSpsSmagorinsky * delta;

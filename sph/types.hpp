@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "common/option_words.hpp"
+
 namespace kelp::sph {
 
 // Scalar of particle fields. double today; the alias is the single place to change when
@@ -31,11 +33,25 @@ inline bool is_fluid(ParticleKind k) {
   return k == ParticleKind::Fluid;
 }
 
-const char* to_string(Kernel k);
-const char* to_string(DensityDiffusion d);
-const char* to_string(Viscosity v);
-const char* to_string(TimeScheme s);
-const char* to_string(BoundaryMethod b);
+// The case file's words of the options (common/option_words.hpp: word_of, value_of).
+constexpr std::array<OptionWord<Kernel>, 2> option_words(Kernel) {
+  return {{{Kernel::Wendland, "wendland"}, {Kernel::CubicSpline, "cubic_spline"}}};
+}
+constexpr std::array<OptionWord<DensityDiffusion>, 3> option_words(DensityDiffusion) {
+  return {{{DensityDiffusion::Fourtakas, "fourtakas"},
+           {DensityDiffusion::Molteni, "molteni"},
+           {DensityDiffusion::None, "none"}}};
+}
+constexpr std::array<OptionWord<Viscosity>, 2> option_words(Viscosity) {
+  return {{{Viscosity::Artificial, "artificial"}, {Viscosity::Laminar, "laminar"}}};
+}
+constexpr std::array<OptionWord<TimeScheme>, 2> option_words(TimeScheme) {
+  return {{{TimeScheme::Symplectic, "symplectic"}, {TimeScheme::Verlet, "verlet"}}};
+}
+constexpr std::array<OptionWord<BoundaryMethod>, 2> option_words(BoundaryMethod) {
+  return {{{BoundaryMethod::Dbc, "dbc"}, {BoundaryMethod::Mdbc, "mdbc"}}};
+}
+
 const char* to_string(ParticleKind k);
 
 }  // namespace kelp::sph

@@ -34,22 +34,19 @@ TEST(CasefileCoupledStem, CouplingMapsOntoTheSpecWithTheLibraryDefaults) {
   const kc::CaseSpec spec = kc::parse_case_string(kCoupled, "tank.xml");
   ASSERT_TRUE(spec.fluid.has_value());
   ASSERT_EQ(spec.stems.size(), 1u);
-  const kc::StemCouplingSpec& c = spec.stems[0].coupling;
-  ASSERT_TRUE(c.envelope.has_value());
-  EXPECT_EQ(*c.envelope, 0.02);
-  EXPECT_EQ(c.line, 6);
+  const kc::StemCouplingSpec& spec_c = spec.stems[0].coupling;
+  const kelp::coupling::CouplingOptions& c = spec_c.options;
+  EXPECT_EQ(c.particles.envelope_diameter, 0.02);
+  EXPECT_EQ(spec_c.line, 6);
   const kelp::coupling::StemParticleOptions particle_defaults;
-  EXPECT_EQ(c.lattice == kc::StemCouplingSpec::Lattice::Cartesian,
-            particle_defaults.lattice == kelp::coupling::StemLattice::Cartesian);
-  EXPECT_EQ(c.fill == kc::StemCouplingSpec::Fill::Filled,
-            particle_defaults.fill == kelp::coupling::StemFill::Solid);
-  EXPECT_EQ(c.shell_rings, particle_defaults.shell_rings);
+  EXPECT_EQ(c.particles.lattice, particle_defaults.lattice);
+  EXPECT_EQ(c.particles.fill, particle_defaults.fill);
+  EXPECT_EQ(c.particles.shell_rings, particle_defaults.shell_rings);
   const kelp::coupling::StemTankSpec tank_defaults;
-  EXPECT_EQ(c.added_mass, tank_defaults.added_mass_coefficient);
-  EXPECT_EQ(c.filter_time, tank_defaults.added_mass_filter_time);
-  EXPECT_EQ(c.stages == kc::StemCouplingSpec::Stages::CorrectorOnly,
-            tank_defaults.stages == kelp::coupling::StageCoupling::CorrectorOnly);
-  EXPECT_EQ(c.hydrostatic == kc::StemCouplingSpec::Hydrostatic::Exact,
+  EXPECT_EQ(c.added_mass_coefficient, tank_defaults.added_mass_coefficient);
+  EXPECT_EQ(c.added_mass_filter_time, tank_defaults.added_mass_filter_time);
+  EXPECT_EQ(c.stages, tank_defaults.stages);
+  EXPECT_EQ(c.hydrostatic == kelp::coupling::StemHydrostatics::Exact,
             tank_defaults.hydrostatic_split);
 
   // Every word and --set reach the element; absent <coupling>: no envelope (the stem's D).
@@ -59,17 +56,17 @@ TEST(CasefileCoupledStem, CouplingMapsOntoTheSpecWithTheLibraryDefaults) {
                              "stem.coupling.shell_rings=2", "stem.coupling.stages=each_stage",
                              "stem.coupling.added_mass=0", "stem.coupling.filter_time=0.002",
                              "stem.coupling.hydrostatic=exact"});
-  const kc::StemCouplingSpec& s = set.stems[0].coupling;
-  EXPECT_EQ(s.lattice, kc::StemCouplingSpec::Lattice::Cylindrical);
-  EXPECT_EQ(s.fill, kc::StemCouplingSpec::Fill::Shell);
-  EXPECT_EQ(s.shell_rings, 2);
-  EXPECT_EQ(s.stages, kc::StemCouplingSpec::Stages::EachStage);
-  EXPECT_EQ(s.added_mass, 0.0);
-  EXPECT_EQ(s.filter_time, 0.002);
-  EXPECT_EQ(s.hydrostatic, kc::StemCouplingSpec::Hydrostatic::Exact);
+  const kelp::coupling::CouplingOptions& s = set.stems[0].coupling.options;
+  EXPECT_EQ(s.particles.lattice, kelp::coupling::StemLattice::Cylindrical);
+  EXPECT_EQ(s.particles.fill, kelp::coupling::StemFill::Shell);
+  EXPECT_EQ(s.particles.shell_rings, 2);
+  EXPECT_EQ(s.stages, kelp::coupling::StageCoupling::EachStage);
+  EXPECT_EQ(s.added_mass_coefficient, 0.0);
+  EXPECT_EQ(s.added_mass_filter_time, 0.002);
+  EXPECT_EQ(s.hydrostatic, kelp::coupling::StemHydrostatics::Exact);
   const kc::CaseSpec bare =
       kc::parse_case_string(with("    <coupling envelope=\"0.02\"/>\n", ""), "tank.xml");
-  EXPECT_FALSE(bare.stems[0].coupling.envelope.has_value());
+  EXPECT_EQ(bare.stems[0].coupling.options.particles.envelope_diameter, 0.0);
   EXPECT_EQ(bare.stems[0].coupling.line, 0);
 }
 

@@ -99,7 +99,8 @@ MorisonSway morison_sway(const casefile::CaseSpec& spec, const std::string& tag,
                          double period, double depth, double cd) {
   const mb::RodSpec& rod = spec.stems.front().rod;
   const double d = rod.section.diameter;
-  const double envelope = spec.stems.front().coupling.envelope.value_or(d);
+  const double given = spec.stems.front().coupling.options.particles.envelope_diameter;
+  const double envelope = given > 0.0 ? given : d;
   const double ratio = d / envelope;
   std::ostringstream xml;
   xml.precision(10);

@@ -73,7 +73,8 @@ TEST(Gauges, HydrostaticPressureAndSurface2D) {
         worst = std::max(worst, std::abs(p - exact) / exact);
       }
     }
-    std::printf("2D %s: worst relative pressure error %.3g %%\n", to_string(kernel), 100 * worst);
+    std::printf("2D %s: worst relative pressure error %.3g %%\n", kelp::word_of(kernel),
+                100 * worst);
     EXPECT_LT(worst, 0.02);
     for (Real x : {0.03, 0.1, 0.2537, 0.37}) {  // >= 2h from the walls
       const Real eta = gauge.elevation(point<2>(x, 0.0));

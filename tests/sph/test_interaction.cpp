@@ -73,9 +73,9 @@ TEST(SphInteraction, PairForcesConserveMomentum2D) {
       Domain<2> dom;
       const auto p = disturbed_box<2>(opt.dp, Vec<2>(0.2, 0.1), opt.rho0, dom);
       const Real imbalance = momentum_imbalance<2>(opt, p, dom);
-      std::printf("2D %s/%s: |sum m a_pair| / sum |m a_pair| = %.3g\n", to_string(kernel),
-                  to_string(visc), imbalance);
-      EXPECT_LT(imbalance, 1e-12) << to_string(kernel) << " " << to_string(visc);
+      std::printf("2D %s/%s: |sum m a_pair| / sum |m a_pair| = %.3g\n", kelp::word_of(kernel),
+                  kelp::word_of(visc), imbalance);
+      EXPECT_LT(imbalance, 1e-12) << kelp::word_of(kernel) << " " << kelp::word_of(visc);
     }
   }
 }
@@ -89,8 +89,9 @@ TEST(SphInteraction, PairForcesConserveMomentum3D) {
     Domain<3> dom;
     const auto p = disturbed_box<3>(opt.dp, Vec<3>(0.16, 0.12, 0.1), opt.rho0, dom);
     const Real imbalance = momentum_imbalance<3>(opt, p, dom);
-    std::printf("3D %s: |sum m a_pair| / sum |m a_pair| = %.3g\n", to_string(kernel), imbalance);
-    EXPECT_LT(imbalance, 1e-12) << to_string(kernel);
+    std::printf("3D %s: |sum m a_pair| / sum |m a_pair| = %.3g\n", kelp::word_of(kernel),
+                imbalance);
+    EXPECT_LT(imbalance, 1e-12) << kelp::word_of(kernel);
   }
 }
 
@@ -156,9 +157,9 @@ TEST(SphInteraction, PairOncePassMatchesPerParticlePass) {
         EXPECT_EQ(one.interactions, ref.interactions);
         const Real d1 = max_rate_difference(ref, one), d2 = max_rate_difference(ref, two);
         EXPECT_LT(d1, kSinglePrecisionRateTolerance)
-            << to_string(kernel) << to_string(visc) << to_string(diff);
+            << kelp::word_of(kernel) << kelp::word_of(visc) << kelp::word_of(diff);
         EXPECT_LT(d2, kSinglePrecisionRateTolerance)
-            << to_string(kernel) << to_string(visc) << to_string(diff);
+            << kelp::word_of(kernel) << kelp::word_of(visc) << kelp::word_of(diff);
         for (std::size_t i = 0; i < p.size(); ++i) {
           if (p.kind[i] == ParticleKind::FixedBoundary) {
             EXPECT_EQ(one.acc[i].norm(), 0.0);
@@ -178,7 +179,7 @@ TEST(SphInteraction, PairOncePassMatchesPerParticlePass) {
         EXPECT_EQ(one.interactions, ref.interactions);  // every pair within 2h is listed
         EXPECT_LT(max_rate_difference(ref, one), kSinglePrecisionRateTolerance);
         std::printf("%s/%s/%s: pair-once vs per-particle %.2g (1 thread), %.2g (2 threads)\n",
-                    to_string(kernel), to_string(visc), to_string(diff), d1, d2);
+                    kelp::word_of(kernel), kelp::word_of(visc), kelp::word_of(diff), d1, d2);
       }
     }
   }

@@ -63,7 +63,7 @@ template <int D>
 void check(const Case& c) {
   const Real dp = 0.01, h = c.h_over_dp * dp;
   const KernelFunction<D> w(c.kernel, h);
-  EXPECT_NEAR(radial_integral(w), 1.0, 1e-9) << to_string(c.kernel) << " " << D << "D";
+  EXPECT_NEAR(radial_integral(w), 1.0, 1e-9) << kelp::word_of(c.kernel) << " " << D << "D";
   Vec<D> xi;
   for (int a = 0; a < D; ++a)
     xi[a] = (0.13 + 0.21 * a) * dp;  // off the lattice
@@ -82,7 +82,7 @@ void check(const Case& c) {
   const Real err_m = (m - Eigen::Matrix<Real, D, D>::Identity()).cwiseAbs().maxCoeff();
   std::printf(
       "%s %dD h/dp=%.3f: |sum W V - 1| = %.3e, max|M - I| = %.3e, |sum grad W V| h = %.3e\n",
-      to_string(c.kernel), D, c.h_over_dp, std::abs(sum - 1), err_m, g.norm() * h);
+      kelp::word_of(c.kernel), D, c.h_over_dp, std::abs(sum - 1), err_m, g.norm() * h);
   EXPECT_NEAR(sum, 1.0, c.tol_sum);
   EXPECT_LT(err_m, c.tol_m);
   EXPECT_LT(g.norm() * h, c.tol_g);
@@ -113,7 +113,7 @@ TEST(SphKernel, GradientMatchesDerivativeAndIsAntisymmetric) {
       const Real r = q * w.h(), e = 1e-7;
       const Real fd = (w.w(r + e) - w.w(r - e)) / (2 * e);
       EXPECT_NEAR(w.grad_factor(r) * r, fd, 1e-6 * std::abs(w.grad_factor(0.0) * w.h()))
-          << to_string(k) << " q=" << q;
+          << kelp::word_of(k) << " q=" << q;
     }
     const Vec<3> xi(0.001, 0.002, -0.003), xj(0.011, -0.004, 0.006);
     const Vec<3> gij = w.grad_factor((xi - xj).norm()) * (xi - xj);

@@ -310,7 +310,7 @@ WallResult run_tank(BoundaryMethod method, bool hydrostatic_walls, Real t_end) {
   std::printf(
       "%s, walls from %s, t = %.2f-%.2f s: interior max err %.4f (final %.4f); lowest layer "
       "mean err %.4f, gap %.2f dp; wall columns mean err %.4f, gap %.2f dp; max|v| %.4f m/s\n",
-      to_string(method), hydrostatic_walls ? "hydrostatic" : "rho0", t_end - window, sim.time(),
+      kelp::word_of(method), hydrostatic_walls ? "hydrostatic" : "rho0", t_end - window, sim.time(),
       r.interior_max, r.final_interior_max, r.bed_layer, r.bed_gap, r.side_layer, r.side_gap,
       r.max_speed);
   return r;
@@ -392,7 +392,7 @@ SurgeResult run_surge(BoundaryMethod method, Real width, Real dp, const std::vec
     }
     r.bed_gap = n > 0 ? (sum / static_cast<Real>(n) + 0.5 * dp) / dp : 0.0;
     std::printf("%s T = %.1f: Z = %.3f, layer above the bed %.2f dp (%zu columns)\n",
-                to_string(method), tt, r.front.back(), r.bed_gap, n);
+                kelp::word_of(method), tt, r.front.back(), r.bed_gap, n);
   }
   EXPECT_DOUBLE_EQ(sim.total_mass(), mass0);
   return r;

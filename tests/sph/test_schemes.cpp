@@ -45,8 +45,8 @@ TEST(SphSchemes, DeterministicModeIsBitwiseIndependentOfThreadCount) {
     for (std::size_t i = 0; i < a.size(); ++i)
       ASSERT_EQ(a.id[i], b.id[i]);
     const auto [dx, drho] = max_difference(a, b);
-    EXPECT_EQ(dx, 0.0) << to_string(s);  // fixed summation order: bitwise equal
-    EXPECT_EQ(drho, 0.0) << to_string(s);
+    EXPECT_EQ(dx, 0.0) << kelp::word_of(s);  // fixed summation order: bitwise equal
+    EXPECT_EQ(drho, 0.0) << kelp::word_of(s);
   }
 }
 
@@ -59,9 +59,9 @@ TEST(SphSchemes, DefaultModeAgreesAcrossThreadCountsToRoundOff) {
     const auto b = run_dam(2, s, 60, false);
     const auto [dx, drho] = max_difference(a, b);
     std::printf("%s: 1 vs 2 threads after 60 steps: max|dx| = %.3g m, max|drho| = %.3g kg/m^3\n",
-                to_string(s), dx, drho);
-    EXPECT_LT(dx, 1e-10 * 0.005) << to_string(s);
-    EXPECT_LT(drho, 1e-9 * 1000.0) << to_string(s);
+                kelp::word_of(s), dx, drho);
+    EXPECT_LT(dx, 1e-10 * 0.005) << kelp::word_of(s);
+    EXPECT_LT(drho, 1e-9 * 1000.0) << kelp::word_of(s);
   }
 }
 

@@ -51,8 +51,8 @@ StillWaterResult run_still_water(FluidOptions<2> opt, Real t_end) {
   std::printf(
       "%s/%s/%s/%s t=%.2f s steps=%ld: interior %zu, max|p-p_hyd|/(rho0 g H) = %.4f, mean = %+.4f, "
       "max|v| = %.4f m/s\n",
-      to_string(opt.scheme), to_string(opt.kernel), to_string(opt.diffusion),
-      to_string(opt.viscosity), sim.time(), sim.steps(), r.interior, r.max_err, r.mean_err,
+      kelp::word_of(opt.scheme), kelp::word_of(opt.kernel), kelp::word_of(opt.diffusion),
+      kelp::word_of(opt.viscosity), sim.time(), sim.steps(), r.interior, r.max_err, r.mean_err,
       r.max_speed);
   return r;
 }
