@@ -1,7 +1,8 @@
 // kelp: the command-line program. `kelp run CASE.xml --out DIR [--set KEY=VALUE ...]` runs a
 // case (stems or an SPH fluid scene); `kelp check` validates one; `kelp info` prints a fluid
 // scene's figures before running it; `kelp waves` compares a flume run's gauges with the target
-// wave; `kelp format` prints the case-file format reference.
+// wave; `kelp sweep` runs a case over lists of --set values (tools/sweep.hpp); `kelp format`
+// prints the case-file format reference.
 #include <cstdlib>
 #include <exception>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "io/run_output.hpp"
 #include "tools/run_driver.hpp"
 #include "tools/sph_driver.hpp"
+#include "tools/sweep.hpp"
 #include "tools/wave_report.hpp"
 
 namespace {
@@ -30,6 +32,9 @@ const char* kUsage =
     "  kelp info CASE.xml [--set KEY=VALUE ...]   fluid scene: particles, h, c0, dt, memory\n"
     "  kelp waves CASE.xml RUN_DIR [--set KEY=VALUE ...] [--waves N] [--pair GAUGE,GAUGE]\n"
     "                         a flume run's gauges against the target Stokes wave\n"
+    "  kelp sweep CASE.xml --out DIR --vary KEY=V1,V2,... [--vary ...] [--zip] [--set ...]\n"
+    "             [--threads N] [--repeat R] [--reference RUN_DIR_OR_CSV] [--metric NAME ...]\n"
+    "                         every combination as a run, measured, in DIR/sweep.csv\n"
     "  kelp format            print the case-file format reference (Markdown)\n"
     "  kelp --help | --version\n"
     "--set overrides any case value, e.g. --set stem.segments=40 --set fluid.dp=0.005\n"
@@ -119,6 +124,8 @@ int main(int argc, char** argv) {
     std::cout << "kelp 0.1.0\n";
     return kExitOk;
   }
+  if (argc >= 2 && std::string(argv[1]) == "sweep")
+    return kelp::app::sweep_main(argc, argv);
   if (!parse_args(argc, argv, args, error)) {
     std::cerr << "kelp: " << error << "\n" << kUsage;
     return kExitUsage;
