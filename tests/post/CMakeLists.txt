@@ -2,7 +2,7 @@
 # answers, run by Debian's python3 (KELP_PYTHON) with the headless Agg backend.
 set(KELP_POST_ENV "MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${PROJECT_SOURCE_DIR}/tools")
 
-foreach(name io spectrum metrics phase numbers convergence cli)
+foreach(name io spectrum metrics phase numbers convergence cli trade)
   add_test(NAME post.${name}
            COMMAND ${KELP_PYTHON} -m unittest -v test_${name}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

@@ -8,7 +8,7 @@ import argparse
 import sys
 
 from . import __version__
-from . import convergence, metrics, numbers, phase, posture, series, spectrum
+from . import convergence, metrics, numbers, phase, posture, series, spectrum, trade
 from .io import PostError, Source, load_run, output_dir, read_csv, write_csv
 
 PROG = "kelp-post"
@@ -190,6 +190,22 @@ def cmd_convergence(a):
     _report(plotting.save(fig, out, f"convergence_{_safe(a.y)}", a.pdf))
 
 
+# --------------------------------------------------------------------- trade
+def cmd_trade(a):
+    sw = trade.read_sweep(a.sweep)
+    tr = trade.trade(sw, a.error, a.time)
+    conv = trade.convergence_along(sw, tr)
+    print(trade.front_text(tr))
+    for c in conv:
+        for name, fit, _, _ in c.groups:
+            if fit is not None:
+                print(f"fitted order along {c.key} ({name or 'all runs'}): p = {fit.order:.2f}")
+    from . import plotting
+    fig = plotting.plot_trade(tr, conv, a.title)
+    out = output_dir(a.out, sw.path)
+    _report(plotting.save(fig, out, f"trade_{_safe(tr.error)}", a.pdf))
+
+
 # -------------------------------------------------------------------- parser
 def build_parser():
     p = _Parser(prog=PROG, description="Post-processing of kelp runs: figures, spectra, "
@@ -311,6 +327,18 @@ def build_parser():
     s.add_argument("--y", required=True, metavar="COL", help="error column")
     s.add_argument("--last", type=int, metavar="K", help="fit only the last K rows (list the finest last)")
     s.set_defaults(func=cmd_convergence)
+
+    s = sub.add_parser("trade", help="error against wall time of a kelp sweep, Pareto front",
+                       description="A kelp sweep's error against its wall (or CPU) time, "
+                       "log-log, one labelled marker per run and the Pareto front; and the "
+                       "error against a varied resolution (segments, dp) with the fitted order.")
+    s.add_argument("sweep", metavar="DIR", help="kelp sweep directory (or its sweep.csv)")
+    _common(s, stem=False)
+    s.add_argument("--error", metavar="COL",
+                   help="error column (default: tip_error_rel, period_error_rel, then rmse_*)")
+    s.add_argument("--time", default="wall_s", choices=("wall_s", "wall_min_s", "cpu_s"),
+                   help="time column (default wall_s)")
+    s.set_defaults(func=cmd_trade)
     return p
 
 

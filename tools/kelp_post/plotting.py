@@ -158,6 +158,43 @@ def plot_convergence(fit, xname, yname, title=""):
     return fig
 
 
+def plot_trade(tr, conv, title=""):
+    """Left: error against time (log-log), one labelled marker per run (gid "runs"), the
+    Pareto front as a line (gid "front"). Right (when a resolution key was varied): the error
+    against it, one line per combination of the other keys, with the fitted order."""
+    import numpy as np
+    ncols = 2 if conv else 1
+    fig, axes = figure(1, ncols, size=(5.6 * ncols, 4.4))
+    ax = axes[0, 0]
+    with matplotlib.rc_context(STYLE):
+        ax.loglog(tr.t, tr.e, "o", color=RUN_COLOUR, ms=5, gid="runs", label="runs")
+        f = tr.front
+        ax.loglog(tr.t[f], tr.e[f], "-", color=REF_COLOUR, lw=1.0, gid="front",
+                  label="Pareto front")
+        for k, (x, y, lab) in enumerate(zip(tr.t, tr.e, tr.labels)):  # alternate above/below
+            ax.annotate(lab, (x, y), xytext=(4, 3 if k % 2 == 0 else -8),
+                        textcoords="offset points", fontsize=6)
+        ax.set_xlabel(f"{tr.time}{unit_of(tr.time)}")
+        ax.set_ylabel(f"{tr.error}{unit_of(tr.error) or ' [-]'}")
+        ax.legend(loc="best")
+        _title(ax, title)
+        if conv:
+            ax2 = axes[0, 1]
+            c = conv[0]
+            for k, (name, fit, x, e) in enumerate(c.groups):
+                colour = f"C{k % 10}"
+                text = name or "runs"
+                if fit is not None:
+                    text += f": order {fit.order:.2f}"
+                    xs = np.geomspace(x.min(), x.max(), 50)
+                    ax2.loglog(xs, fit.predict(xs), "--", color=colour, lw=0.8)
+                ax2.loglog(x, e, "o", color=colour, ms=4, label=text, gid=f"convergence{k}")
+            ax2.set_xlabel(c.key)
+            ax2.set_ylabel(f"{tr.error}{unit_of(tr.error) or ' [-]'}")
+            ax2.legend(loc="best", fontsize=6)
+    return fig
+
+
 def unit_of(column):
     """' [unit]' guessed from a column name suffix (x_m -> m, u_m_s -> m/s, force_x_N -> N)."""
     c = column
