@@ -79,7 +79,9 @@ class Trade(unittest.TestCase):
         front = brute_front(tr.t, tr.e)
         np.testing.assert_allclose(lines["front"].get_xdata(), tr.t[front])
         np.testing.assert_allclose(lines["front"].get_ydata(), tr.e[front])
-        self.assertEqual(sorted(t.get_text() for t in ax.texts), sorted(tr.labels))
+        self.assertEqual(sorted(t.get_text() for t in ax.texts),
+                         sorted(f"{r[0]}, {r[1]}" for r in ok))
+        self.assertEqual(ax.get_legend().get_title().get_text(), "labels: segments, rtol")
         self.assertEqual(ax.get_xscale(), "log")
         self.assertEqual(ax.get_yscale(), "log")
         # right panel: error against N per rtol; e = 0.8 N^-2 has order 2 exactly

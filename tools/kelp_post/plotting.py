@@ -171,12 +171,12 @@ def plot_trade(tr, conv, title=""):
         f = tr.front
         ax.loglog(tr.t[f], tr.e[f], "-", color=REF_COLOUR, lw=1.0, gid="front",
                   label="Pareto front")
-        for k, (x, y, lab) in enumerate(zip(tr.t, tr.e, tr.labels)):  # alternate above/below
+        for k, (x, y, lab) in enumerate(zip(tr.t, tr.e, tr.marks)):  # alternate above/below
             ax.annotate(lab, (x, y), xytext=(4, 3 if k % 2 == 0 else -8),
                         textcoords="offset points", fontsize=6)
         ax.set_xlabel(f"{tr.time}{unit_of(tr.time)}")
         ax.set_ylabel(f"{tr.error}{unit_of(tr.error) or ' [-]'}")
-        ax.legend(loc="best")
+        ax.legend(loc="lower left", title=f"labels: {', '.join(tr.keys)}", title_fontsize=7)
         _title(ax, title)
         if conv:
             ax2 = axes[0, 1]

@@ -83,7 +83,9 @@ def pick_error(sweep, error=None):
 class Trade:
     error: str
     time: str
-    labels: list  # per drawn run
+    labels: list  # per drawn run: "segments=20, rtol=1e-6"
+    marks: list  # per drawn run, on the figure: "20, 1e-6" (the keys in `keys`)
+    keys: list
     t: np.ndarray
     e: np.ndarray
     front: np.ndarray  # indices into t/e of the Pareto front, fastest first
@@ -125,7 +127,9 @@ def trade(sweep, error=None, time="wall_s"):
     if not t:
         raise PostError(f"{sweep.path}: no completed run with a positive {error} to draw")
     t, e = np.array(t), np.array(e)
-    return Trade(error, time, labels, t, e, pareto_front(t, e), left, rows)
+    marks = [", ".join(r[k] for k in sweep.keys) for r in rows]
+    return Trade(error, time, labels, marks, [short_key(k) for k in sweep.keys], t, e,
+                 pareto_front(t, e), left, rows)
 
 
 @dataclass
