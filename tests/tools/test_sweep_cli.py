@@ -1,5 +1,6 @@
 """End-to-end tests of `kelp sweep`: the combinations a product and a zip run, the metrics
-against the output files they come from (computed here independently), a killed sweep that
+against the output files they come from (computed here independently), particles, steps and
+repeats of a fluid run, a killed sweep that
 resumes without rerunning finished runs, and bad --vary keys and values that fail before any
 run with the --set errors.
 
@@ -175,6 +176,28 @@ class KelpSweep(unittest.TestCase):
             self.assertAlmostEqual(float(row["rmse_x_m"]), math.sqrt(np.mean(d**2)),
                                    delta=1e-12)
         self.assertNotEqual(rows_of(out)[0]["fx_max_N"], rows_of(out)[1]["fx_max_N"])
+
+    def test_fluid_run_particles_steps_and_repeats(self):
+        # still_tank2d: gauge p_mid samples every step (plus t = 0), fluid.h5 lists every
+        # particle; a scene error (dp 0.02 puts the tank walls outside the domain) is the
+        # run's exit code 2 with its message in run.log.
+        out = os.path.join(self.out, "f")
+        r = kelp("sweep", os.path.join(SRC, "xmlcases", "still_tank2d.xml"), "--out", out,
+                 "--vary", "fluid.dp=0.02,0.01", "--set", "run.end_time=0.05", "--threads", "1",
+                 "--repeat", "2", "--quiet")
+        self.assertEqual(r.returncode, 3, r.stdout + r.stderr)
+        bad, good = rows_of(out)
+        self.assertEqual(bad["exit_code"], "2")
+        with open(os.path.join(out, "fluid.dp=0.02", "run.log")) as f:
+            self.assertIn("outside the <domain>", f.read())
+        self.assertEqual(good["exit_code"], "0")
+        self.assertEqual(good["repeats"], "2")
+        self.assertLessEqual(float(good["wall_min_s"]), float(good["wall_s"]))
+        run_dir = os.path.join(out, "fluid.dp=0.01")
+        with h5py.File(os.path.join(run_dir, "fluid.h5")) as f:
+            self.assertEqual(int(good["particles"]), f["fluid/id"].shape[0])
+        with open(os.path.join(run_dir, "gauge_p_mid.csv")) as f:
+            self.assertEqual(int(good["steps"]), len(f.read().splitlines()) - 2)
 
     def test_killed_sweep_resumes_without_rerunning_finished_runs(self):
         out = os.path.join(self.out, "k")
