@@ -52,6 +52,19 @@ def up_crossing_period(t, y):
     return (tc[-1] - tc[0]) / (len(tc) - 1)
 
 
+def runs_writing_to(out):
+    """Pids of the processes whose command line names the directory out."""
+    pids = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                if out.encode() in f.read():
+                    pids.append(pid)
+        except OSError:
+            pass
+    return pids
+
+
 class KelpSweep(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.TemporaryDirectory()
@@ -214,6 +227,8 @@ class KelpSweep(unittest.TestCase):
             time.sleep(0.05)
         p.send_signal(signal.SIGKILL)
         p.wait()
+        time.sleep(0.5)  # the run in flight gets SIGKILL with its parent (PR_SET_PDEATHSIG)
+        self.assertEqual(runs_writing_to(out), [])
         finished = rows_of(out)
         self.assertGreaterEqual(len(finished), 2)
         self.assertLess(len(finished), 4, "the sweep finished before it was killed")
