@@ -432,6 +432,12 @@ std::vector<SweepRun> sweep_runs(const SweepOptions& o) {
 }
 
 int sweep_main(int argc, char** argv) {
+  for (int i = 2; i < argc; ++i) {
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::cout << kSweepUsage;
+      return kExitOk;
+    }
+  }
   SweepOptions o;
   if (const std::string error = parse_sweep_args(argc, argv, o); !error.empty()) {
     std::cerr << "kelp sweep: " << error << "\n" << kSweepUsage;
