@@ -158,17 +158,27 @@ CsvTable read_csv_table(const std::string& path) {
     ++number;
     if (line.empty())
       continue;
+    // A last line without its newline is a row being written (or cut short by a kill): it is
+    // dropped when it is not a whole row.
+    const bool unterminated = in.eof();
     const std::vector<std::string> cells = split_fields(line, ',');
+    std::vector<double> row;
+    std::string problem;
     if (cells.size() != tab.header.size())
-      break;  // a row cut short by a run that was killed: the complete rows before it count
-    for (std::size_t c = 0; c < cells.size(); ++c) {
+      problem = std::to_string(cells.size()) + " values, the header has " +
+                std::to_string(tab.header.size());
+    for (std::size_t c = 0; c < cells.size() && problem.empty(); ++c) {
       char* end = nullptr;
-      const double v = std::strtod(cells[c].c_str(), &end);
+      row.push_back(std::strtod(cells[c].c_str(), &end));
       if (cells[c].empty() || *end != '\0')
-        throw std::runtime_error(path + ":" + std::to_string(number) + ": '" + cells[c] +
-                                 "' in column " + tab.header[c] + " is not a number");
-      tab.columns[c].push_back(v);
+        problem = "'" + cells[c] + "' in column " + tab.header[c] + " is not a number";
     }
+    if (!problem.empty() && unterminated)
+      break;
+    if (!problem.empty())
+      throw std::runtime_error(path + ":" + std::to_string(number) + ": " + problem);
+    for (std::size_t c = 0; c < row.size(); ++c)
+      tab.columns[c].push_back(row[c]);
   }
   return tab;
 }

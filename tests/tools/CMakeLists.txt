@@ -20,3 +20,7 @@ add_test(NAME tools.kelp_sweep COMMAND ${KELP_PYTHON} -m unittest -v test_sweep_
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(tools.kelp_sweep PROPERTIES LABELS tools TIMEOUT 600
   ENVIRONMENT "KELP_BIN=$<TARGET_FILE:kelp>;KELP_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+# kelp sweep's combinations and metric extractors on synthetic run files (GoogleTest).
+add_executable(test_sweep_metrics test_sweep_metrics.cpp)
+target_link_libraries(test_sweep_metrics PRIVATE GTest::gtest_main kelp_sweep kelp_warnings)
+gtest_discover_tests(test_sweep_metrics PROPERTIES LABELS tools)
