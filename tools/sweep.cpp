@@ -19,6 +19,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -208,9 +209,11 @@ struct ChildResult {
 };
 
 // Runs `exe args...` with stdout and stderr to `log_path` and waits for it (wait4: CPU time
-// and peak resident memory of the child). The child is killed when the sweep dies.
+// and peak resident memory of the child), calling `tick(elapsed seconds)` every `every` s while
+// it runs. The child is killed when the sweep dies.
 ChildResult run_child(const std::string& exe, const std::vector<std::string>& args,
-                      const std::string& log_path) {
+                      const std::string& log_path, double every,
+                      const std::function<void(double)>& tick) {
   Fd log(::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
   if (log.get() < 0)
     throw std::runtime_error(log_path + ": cannot open for writing: " + std::strerror(errno));
@@ -239,17 +242,49 @@ ChildResult run_child(const std::string& exe, const std::vector<std::string>& ar
   }
   int status = 0;
   struct rusage ru {};
-  while (::wait4(pid, &status, 0, &ru) < 0) {
-    if (errno != EINTR)
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  double next_tick = every;
+  while (true) {  // polled every 5 ms: the wall time is the child's to within that
+    const pid_t got = ::wait4(pid, &status, WNOHANG, &ru);
+    if (got == pid)
+      break;
+    if (got < 0 && errno != EINTR)
       throw std::runtime_error(std::string("wait4 failed: ") + std::strerror(errno));
+    if (tick && elapsed() >= next_tick) {
+      tick(elapsed());
+      next_tick += every;
+    }
+    ::usleep(5000);
   }
   ChildResult r;
-  r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.wall = elapsed();
   r.cpu = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
           1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   r.peak_mib = static_cast<double>(ru.ru_maxrss) / 1024.0;  // KiB on Linux
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
+}
+
+// The ETA of the last progress line of a run's log ("" when there is none yet).
+std::string run_eta(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in.tellg();
+  if (size <= 0)
+    return "";
+  const std::streamoff from = std::max<std::streamoff>(0, size - 4096);
+  in.seekg(from);
+  std::string tail(static_cast<std::size_t>(size - from), '\0');
+  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
+  const auto at = tail.rfind("ETA ");
+  if (at == std::string::npos)
+    return "";
+  const auto end = tail.find_first_of("\n\r", at);
+  std::string eta =
+      tail.substr(at + 4, end == std::string::npos ? std::string::npos : end - at - 4);
+  const auto cut = eta.find("  ");  // the extra figures after the ETA
+  return eta.substr(0, cut);
 }
 
 // IDA steps (stems) or SPH steps and particles (fluid) from a run's log.
@@ -576,7 +611,15 @@ int sweep_main(int argc, char** argv) {
       double peak = 0;
       int exit_code = 0;
       for (int rep = 0; rep < o.repeat; ++rep) {
-        const ChildResult c = run_child(exe, args, dir + "/run.log");
+        auto tick = [&](double elapsed) {
+          const std::string eta = run_eta(dir + "/run.log");
+          log << "sweep: " << finished << "/" << total << " done, " << r.name << " running for "
+              << duration_text(elapsed) << (eta.empty() ? "" : " (its ETA " + eta + ")") << "\n"
+              << std::flush;
+        };
+        const ChildResult c =
+            run_child(exe, args, dir + "/run.log", 10.0,
+                      o.quiet ? std::function<void(double)>() : std::function<void(double)>(tick));
         walls.push_back(c.wall);
         cpus.push_back(c.cpu);
         peak = std::max(peak, c.peak_mib);
