@@ -41,7 +41,8 @@ constexpr int kExitOk = 0, kExitUsage = 1, kExitCase = 2, kExitRunFailed = 3, kE
 const char* kSweepUsage =
     "usage: kelp sweep CASE.xml --out DIR --vary KEY=V1,V2,... [--vary KEY=...] [--zip]\n"
     "                  [--set KEY=VALUE ...] [--threads N] [--repeat R]\n"
-    "                  [--reference RUN_DIR_OR_CSV] [--metric NAME ...] [--periods K] [--quiet]\n"
+    "                  [--reference RUN_DIR_OR_CSV] [--metric NAME ...] [--periods K]\n"
+    "                  [--gauge NAME] [--quiet]\n"
     "Runs every combination of the --vary lists (a product; --zip pairs them element by\n"
     "element), each as `kelp run` in DIR/<key=value,...>/ (log: run.log), and writes one row\n"
     "per run to DIR/sweep.csv as it finishes; a rerun skips the runs already in it.\n"
@@ -170,6 +171,8 @@ std::string parse_sweep_args(int argc, char** argv, SweepOptions& o) {
       const std::string v = value("--periods");
       if (error.empty() && !parse_int(v, 1, 100000, o.periods))
         error = "--periods needs a whole number >= 1, got '" + v + "'";
+    } else if (arg == "--gauge") {
+      o.gauge = value("--gauge");
     } else if (arg == "--reference") {
       o.reference = value("--reference");
     } else if (arg == "--metric") {
@@ -507,14 +510,14 @@ int sweep_main(int argc, char** argv) {
   MetricPlan plan;
   std::vector<MetricPlan> plans;
   try {
-    plan = plan_metrics(base, o.metrics, o.periods);
+    plan = plan_metrics(base, o.metrics, o.periods, o.gauge);
     std::vector<std::string> names = plan.extractors;
     for (std::string& n : names) {
       if (n == "rmse")
         n = "rmse:" + plan.rmse_column;
     }
     for (const casefile::CaseSpec& s : specs)
-      plans.push_back(plan_metrics(s, names, o.periods));
+      plans.push_back(plan_metrics(s, names, o.periods, o.gauge));
   } catch (const std::invalid_argument& e) {
     std::cerr << "kelp sweep: " << e.what() << "\n";
     return kExitUsage;

@@ -19,7 +19,8 @@ struct SweepOptions {
   int repeat = 1;
   std::string reference;  // --reference RUN_DIR_OR_CSV; empty: the sweep's last run
   std::vector<std::string> metrics;
-  int periods = 5;  // K of "the last K periods"
+  int periods = 5;    // K of "the last K periods"
+  std::string gauge;  // elevation gauge of the `waves` metric; empty: the case's first
   bool quiet = false;
 };
 

@@ -211,7 +211,7 @@ bool MetricPlan::uses_reference() const {
 }
 
 MetricPlan plan_metrics(const casefile::CaseSpec& spec, const std::vector<std::string>& requested,
-                        int periods) {
+                        int periods, const std::string& gauge) {
   MetricPlan plan;
   plan.periods = periods;
   plan.static_run = spec.run.mode == casefile::RunSpec::Mode::Static;
@@ -220,12 +220,15 @@ MetricPlan plan_metrics(const casefile::CaseSpec& spec, const std::vector<std::s
     plan.stem = spec.stems.front().rod.name;
   if (spec.fluid) {
     for (const auto& g : spec.fluid->gauges) {
-      if (g.quantity == sph::GaugeQuantity::Elevation) {
+      if (g.quantity == sph::GaugeQuantity::Elevation && (gauge.empty() || g.name == gauge)) {
         plan.gauge = g.name;
         break;
       }
     }
   }
+  if (!gauge.empty() && plan.gauge != gauge)
+    throw std::invalid_argument("--gauge " + gauge + ": case '" + spec.name +
+                                "' has no elevation gauge of that name");
   const bool flow = spec.hydrodynamics.has_value() || spec.fluid.has_value();
   if (spec.hydrodynamics && spec.hydrodynamics->waves)
     plan.window_period = spec.hydrodynamics->waves->period;

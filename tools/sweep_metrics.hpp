@@ -56,8 +56,9 @@ struct MetricPlan {
 // waves (with an elevation gauge), rmse; a fluid scene without stems: waves, rmse.
 // `requested` (names as above) replaces the defaults. Throws std::invalid_argument for an
 // unknown name or one the case cannot have (static_error without an analytical reference).
+// `gauge` names the elevation gauge of `waves` and of the fluid's rmse (default: the first).
 MetricPlan plan_metrics(const casefile::CaseSpec& spec, const std::vector<std::string>& requested,
-                        int periods);
+                        int periods, const std::string& gauge = "");
 
 // The series RMSE/MAE are taken against: the plan's rmse column of a run directory (its tip CSV
 // or the gauge CSV holding the column) or of a CSV file with time_s and that column.
