@@ -144,10 +144,12 @@ std::string parse_sweep_args(int argc, char** argv, SweepOptions& o) {
       } else if (error.empty()) {
         const std::string key = trim(v.substr(0, eq));
         std::vector<std::string> values = split_fields(v.substr(eq + 1), ',');
-        for (std::string& x : values) {
-          x = trim(x);
-          if (x.empty())
+        for (std::size_t k = 0; k < values.size(); ++k) {
+          values[k] = trim(values[k]);
+          if (values[k].empty())
             error = "--vary " + key + ": an empty value in '" + v.substr(eq + 1) + "'";
+          else if (std::find(values.begin(), values.begin() + k, values[k]) != values.begin() + k)
+            error = "--vary " + key + ": the value '" + values[k] + "' is given twice";
         }
         for (const auto& [k, vals] : o.vary) {
           if (k == key)

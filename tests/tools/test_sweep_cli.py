@@ -270,6 +270,10 @@ class KelpSweep(unittest.TestCase):
         r = kelp("sweep", STATIC, "--out", os.path.join(self.out, "b2"), "--vary", "stem.segments")
         self.assertEqual(r.returncode, 1)
         self.assertIn("--vary needs KEY=V1,V2", r.stderr)
+        r = kelp("sweep", STATIC, "--out", os.path.join(self.out, "b2"), "--vary",
+                 "stem.segments=4,5,4")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("the value '4' is given twice", r.stderr)
         r = kelp("sweep", STATIC, "--out", os.path.join(self.out, "b3"), "--vary",
                  "stem.segments=4", "--metric", "period_of_nothing")
         self.assertEqual(r.returncode, 1)
