@@ -1,6 +1,6 @@
 """End-to-end tests of `kelp sweep`: the combinations a product and a zip run, the metrics
 against the output files they come from (computed here independently), particles, steps and
-repeats of a fluid run, a killed sweep that
+repeats of a fluid run, the fluid force of a coupled stem, a killed sweep that
 resumes without rerunning finished runs, and bad --vary keys and values that fail before any
 run with the --set errors.
 
@@ -211,6 +211,22 @@ class KelpSweep(unittest.TestCase):
             self.assertEqual(int(good["particles"]), f["fluid/id"].shape[0])
         with open(os.path.join(run_dir, "gauge_p_mid.csv")) as f:
             self.assertEqual(int(good["steps"]), len(f.read().splitlines()) - 2)
+
+    def test_coupled_run_force_comes_from_the_coupling_csv(self):
+        # hydrostatic_tank: a stem coupled to the 3D fluid; fx_max_N/fx_min_N are the extremes
+        # of Fx_N in <stem>_coupling.csv (no period: over the whole record).
+        out = os.path.join(self.out, "c")
+        r = kelp("sweep", os.path.join(SRC, "xmlcases", "hydrostatic_tank.xml"), "--out", out,
+                 "--vary", "stem.segments=5", "--set", "run.end_time=0.01",
+                 "--set", "run.output_interval=0.005", "--threads", "2", "--quiet")
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        (row,) = rows_of(out)
+        run_dir = os.path.join(out, "stem.segments=5")
+        fx = table(os.path.join(run_dir, "stem_coupling.csv"))["Fx_N"]
+        self.assertEqual(float(row["fx_max_N"]), fx.max())
+        self.assertEqual(float(row["fx_min_N"]), fx.min())
+        with h5py.File(os.path.join(run_dir, "fluid.h5")) as f:
+            self.assertEqual(int(row["particles"]), f["fluid/id"].shape[0])
 
     def test_killed_sweep_resumes_without_rerunning_finished_runs(self):
         out = os.path.join(self.out, "k")
