@@ -4,7 +4,8 @@
 # deflection against q L^4 / (8 E I). Dynamic (2 first-mode periods, 1.7 s): N = 5 ... 40 x
 # rtol 1e-4 ... 1e-8, period against 2 pi / omega1 and the tip history against the finest run.
 # atol is set to 1e-14 so that rtol, not atol, governs the integration error.
-# Expected wall time on one free core: static ~1 min, dynamic ~3 min (docs/TRADE.md).
+# Expected time: the runs take 13 s (static) + 70 s (dynamic) of CPU; measured 2 min wall on a
+# shared 2-core machine (docs/TRADE.md).
 # Usage: examples/trade_cantilever.sh [BUILD_DIR] [OUT_DIR]
 set -euo pipefail
 build=${1:-build}

@@ -7,7 +7,8 @@
 # (examples/elastica_reference.py). In a steady current the Luhar & Nepf law is at its floor
 # C_D = 1.95 (KC -> infinity), so both laws must give the same stem: the second sweep is a
 # check, not a trade.
-# Expected wall time on one free core: ~1 min (docs/TRADE.md).
+# Expected time: the runs take 4.5 s of CPU; measured 11 s wall on a shared 2-core machine
+# (docs/TRADE.md).
 # Usage: examples/trade_stem_in_current.sh [BUILD_DIR] [OUT_DIR]
 set -euo pipefail
 build=${1:-build}

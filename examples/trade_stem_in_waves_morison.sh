@@ -5,7 +5,8 @@
 # coefficient C_A (0, 1). Errors against the last run (N 40, Luhar & Nepf, C_A 1, the case's
 # model): RMSE of the tip x over the whole record, and the sway and fluid force over the last
 # 5 waves.
-# Expected wall time on one free core: ~2 min (docs/TRADE.md).
+# Expected time: the runs take 62 s of CPU; measured 1 min 38 s wall on a shared 2-core machine
+# (docs/TRADE.md).
 # Usage: examples/trade_stem_in_waves_morison.sh [BUILD_DIR] [OUT_DIR]
 set -euo pipefail
 build=${1:-build}
