@@ -668,8 +668,18 @@ int sweep_main(int argc, char** argv) {
       const std::string ref_dir = o.out_dir + "/" + runs.back().name;
       const auto last = std::find_if(
           rows.begin(), rows.end(), [&](const auto& row) { return run_of(row) == runs.end() - 1; });
-      if (last != rows.end() && (*last)[exit_col] == "0") {
-        const ReferenceSeries ref = load_reference(plan, ref_dir);
+      ReferenceSeries ref;
+      bool have_ref = last != rows.end() && (*last)[exit_col] == "0";
+      if (have_ref) {
+        try {
+          ref = load_reference(plan, ref_dir);
+        } catch (const std::runtime_error& e) {
+          have_ref = false;
+          std::cerr << "kelp sweep: warning: no rmse/mae: the last run is no reference: "
+                    << e.what() << "\n";
+        }
+      }
+      if (have_ref) {
         for (auto& row : rows) {
           const auto it = run_of(row);
           if (it == runs.end() || row.size() != header.size())
