@@ -7,8 +7,8 @@
   (h_swl 0.3 m), artificial viscosity alpha 0.1, Fourtakas delta 0.1, DBC, cubic spline,
   Verlet. Built exactly like bench/sph_dambreak.cpp (same particles, same order, density rho0
   at t = 0; tests/sph/test_scene.cpp checks it): 266 799 particles, 129 955 fluid.
-  `kelp info bench/dambreak3d.xml` prints the figures; `kelp run bench/dambreak3d.xml --out DIR
-  --set run.end_time=0.01` runs a short piece.
+  `kelp info bench/dambreak3d.xml` prints the figures; kelp run with the option
+  set run.end_time=0.01 runs a short piece.
 -->
 <kelp name="dambreak3d" description="DualSPHysics 5.4 3D dam break with an obstacle">
   <gravity acceleration="0 0 -9.81"/>

@@ -21,7 +21,7 @@
   crest / trough 52.5 / -37.1 mm there (Stokes 53.2 / -36.8), u1 at (2.28, 0.175) m -9.6 %,
   Kr 0.015. dp = 0.0125 m (6 min):
   H -1.2 % at 2.28 m, u1 -5.7 % (docs/WAVES.md, three resolutions).
-  Change it with e.g. `kelp run flume2d_regular.xml --set fluid.dp=0.0175` (keep the tank's
+  Change it with e.g. the kelp run option set fluid.dp=0.0175 (keep the tank's
   lo x at or below -(3 dp + 48 mm); lo, hi and depth must stay multiples of dp).
 -->
 <kelp name="flume2d_regular" description="2D SPH wave flume, reference wave H 0.09 m, T 1.40 s, h 0.35 m">

@@ -16,7 +16,7 @@
 
   Resolution: dp = D = 0.01 m (the CI size of tests/coupling), 8 x 8 x 35 fluid particles, 3
   wall layers, about 8000 particles, dt ~ 7e-5 s (c0 = 20 sqrt(g h) = 37 m/s); about 25 s of
-  wall time for 0.1 s on one core. Finer: --set fluid.dp=0.005 --set stem.coupling.envelope=0.01
+  wall time for 0.1 s on one core. Finer: set fluid.dp=0.005 set stem.coupling.envelope=0.01
   (D = 2 dp needs no envelope; about 10 times the work); the stem's base stays on a lattice
   corner (x = 0) for any dp that divides 0.04 m. Outputs: fluid.h5/xmf, results.h5/xmf
   (stem frames), stem_tip.csv, stem_coupling.csv (fluid force, base moment, power, work).

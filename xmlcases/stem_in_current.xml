@@ -12,8 +12,8 @@
   Reference (tests/hydro): shooting on the planar elastica with the flow-normal drag
   q(theta) = 1/2 rho C_D D U^2 cos^2(theta) and the net buoyancy (rho - rho_s) A g per length;
   the Cauchy sweep Ca = 0.1 ... 1000 runs this file with
-  --set gravity.acceleration="0 0 0" (no weight, no buoyancy) and
-  --set hydrodynamics.current.speed=U.
+  set gravity.acceleration="0 0 0" (no weight, no buoyancy) and
+  set hydrodynamics.current.speed=U.
 -->
 <kelp name="stem_in_current"
       description="Reference stem upright in a steady current (Morison drag + buoyancy), static reconfiguration">

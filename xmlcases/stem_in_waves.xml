@@ -29,10 +29,10 @@
   stem, but the fluid sees the 5 cm envelope (section 4 dp^2 = 32 times the stem's): the sway
   and force are not the experiment's. The study's resolutions (the envelope is then the stem
   itself, D >= 2 dp):
-     dp = D/4: --set fluid.dp=0.0025    --set stem.coupling.envelope=0.01
-     dp = D/5: --set fluid.dp=0.002     --set stem.coupling.envelope=0.01
-     dp = D/6: --set fluid.dp=0.0016666666666666668 --set stem.coupling.envelope=0.01
-  plus --set stem.segments=20 (or more) at those: the default 5 segments are 2 dp = 0.05 m long
+     dp = D/4: set fluid.dp=0.0025    set stem.coupling.envelope=0.01
+     dp = D/5: set fluid.dp=0.002     set stem.coupling.envelope=0.01
+     dp = D/6: set fluid.dp=0.0016666666666666668 set stem.coupling.envelope=0.01
+  plus set stem.segments=20 (or more) at those: the default 5 segments are 2 dp = 0.05 m long
   at dp = 0.025 m, the shortest that carries two layers of particles (with one layer, 10
   segments, the coarse stem folds in waves; kelp warns below 2 dp, docs/COUPLING.md).
   Every coordinate below is a multiple of 0.025 m and of 0.01 m, so the lattice (and the

@@ -127,6 +127,15 @@ class CliTest(unittest.TestCase):
                 "--length-scale", "submerged", "--water-depth", 0.2, "--out", out)
         self.assertIn("| l | input | 0.2 | m |", (out / "numbers.md").read_text())
 
+    def test_numbers_of_a_fluid_case(self):
+        # The coupled stem in waves: depth from <fluid h_swl="0.35">, density from rho0, so the
+        # submerged length is the whole stem (0.25 m < 0.35 m) without --water-depth.
+        case = Path(__file__).resolve().parents[2] / "xmlcases" / "stem_in_waves.xml"
+        out = self.root / "o_numbers_fluid"
+        self.ok("numbers", case, "--velocity", 0.1, "--period", 1.4, "--length-scale",
+                "submerged", "--out", out)
+        self.assertIn("| l | input | 0.25 | m |", (out / "numbers.md").read_text())
+
     def test_convergence(self):
         out = self.root / "o_conv"
         r = self.ok("convergence", self.conv, "--x", "segments", "--y", "error_m", "--out", out)

@@ -38,6 +38,20 @@ class KelpCli(unittest.TestCase):
     def tearDown(self):
         self.tmp.cleanup()
 
+    def test_every_shipped_case_is_well_formed_xml_and_valid(self):
+        # Other programs (kelp-post, ParaView scripts, a user's tools) read the case files with
+        # strict XML parsers: no "--" inside a comment, one root. kelp check accepts each.
+        import glob
+        import xml.etree.ElementTree as ET
+        cases = sorted(glob.glob(os.path.join(SRC, "xmlcases", "*.xml")) +
+                       glob.glob(os.path.join(SRC, "bench", "*.xml")))
+        self.assertGreater(len(cases), 10)
+        for path in cases:
+            with self.subTest(case=os.path.basename(path)):
+                ET.parse(path)  # raises ParseError on a malformed file
+                r = run("check", path)
+                self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+
     def test_static_case_matches_beam_theory_and_set_scales_load(self):
         # Shipped case: tip within 1 % of q L^4 / (8 EI) (Euler-Bernoulli, small deflection).
         r = run("run", STATIC_CASE, "--out", os.path.join(self.out, "a"), "--quiet")

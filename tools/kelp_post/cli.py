@@ -304,7 +304,8 @@ def build_parser():
                    help="orbital velocity amplitude U_w [m/s]")
     g.add_argument("--velocity-from", metavar="GAUGE.csv",
                    help="measure U_w as half the mean peak-to-peak of a gauge column")
-    s.add_argument("--column", default="u_m_s", help="gauge column (default u_m_s)")
+    s.add_argument("--column", default="vx_m_s",
+                   help="gauge column (default vx_m_s, a velocity gauge's horizontal velocity)")
     s.add_argument("--period", type=_positive, metavar="T",
                    help="wave period [s] (with --velocity-from: default from up-crossings)")
     s.add_argument("--fluid-density", type=_positive, metavar="RHO",

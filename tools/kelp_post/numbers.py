@@ -49,8 +49,8 @@ class CaseInfo:
     name: str
     stems: list
     gravity: float                  # |g| [m/s^2]
-    fluid_density: float = None     # from <buoyancy fluid_density=...>, if any
-    water_depth: float = None       # from a depth attribute, if any
+    fluid_density: float = None     # <buoyancy>, <hydrodynamics> or <fluid rho0>, if any
+    water_depth: float = None       # the flow's depth or the fluid's h_swl, if any
 
 
 def _float(el, attr, path, default=None):
@@ -102,15 +102,23 @@ def read_case(path):
                                base[2]))
     if not stems:
         raise PostError(f"{path}: no <stem> element")
+    # The water's density: <buoyancy> or <hydrodynamics fluid_density>, or the SPH fluid's rho0.
     rho = None
-    bel = root.find("buoyancy")
-    if bel is not None and bel.get("fluid_density"):
-        rho = _float(bel, "fluid_density", path)
-    depth = None
-    for tag in ("fluid", "water", "tank", "waves", "sph"):
+    for tag, attr in (("buoyancy", "fluid_density"), ("hydrodynamics", "fluid_density"),
+                      ("fluid", "rho0")):
         el = root.find(tag)
-        if el is not None and el.get("depth"):
-            depth = _float(el, "depth", path)
+        if el is not None and el.get(attr):
+            rho = _float(el, attr, path)
+            break
+    # The still-water depth: the prescribed flow's depth, the SPH fluid's h_swl, or the
+    # wavemaker's depth (docs/FORMAT.md).
+    depth = None
+    for where, attr in (("hydrodynamics/waves", "depth"), ("hydrodynamics/current", "depth"),
+                        ("hydrodynamics/velocity_record", "depth"), ("fluid", "h_swl"),
+                        ("fluid/wavemaker", "depth")):
+        el = root.find(where)
+        if el is not None and el.get(attr):
+            depth = _float(el, attr, path)
             break
     return CaseInfo(root.get("name", path.stem), stems, g, rho, depth)
 
