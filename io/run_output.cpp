@@ -73,7 +73,6 @@ std::string format_double(double v) {
   return std::string(buf, res.ptr);
 }
 
-
 // Stem names become HDF5 group names, file names and XDMF paths, so they must be plain.
 void validate_stem_name(const std::string& name) {
   const bool bad_chars = std::any_of(name.begin(), name.end(), [](char c) {
@@ -446,20 +445,7 @@ void RunOutput::Impl::write_xdmf() {
   x += "  </Domain>\n";
   x += "</Xdmf>\n";
 
-  {
-    std::ofstream out(xmf_tmp_path, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw OutputError("cannot open '" + xmf_tmp_path + "': " + std::strerror(errno));
-    out.write(x.data(), static_cast<std::streamsize>(x.size()));
-    out.close();
-    if (!out)
-      throw OutputError("cannot write '" + xmf_tmp_path + "': " + std::strerror(errno));
-  }
-  std::error_code ec;
-  fs::rename(xmf_tmp_path, xmf_path, ec);
-  if (ec)
-    throw OutputError("cannot rename '" + xmf_tmp_path + "' to '" + xmf_path +
-                      "': " + ec.message());
+  write_file_atomically(xmf_path, xmf_tmp_path, x);
   xmf_frames = times.size();
   xmf_bytes = x.size();
   xmf_written_at = std::chrono::steady_clock::now();

@@ -55,7 +55,6 @@ std::string format_double(double v) {
   return std::string(buf, res.ptr);
 }
 
-
 void describe(hid_t ds, const char* units, const char* description, const std::string& where) {
   write_string_attr(ds, "units", units, where);
   write_string_attr(ds, "description", description, where);
@@ -128,22 +127,6 @@ void write_static(hid_t group, const char* name, const std::vector<hsize_t>& dim
       what));
   if (!dims.empty() && dims[0] > 0)
     h5::check(H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), what);
-}
-
-void write_text_file(const std::string& path, const std::string& tmp, const std::string& text) {
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw OutputError("cannot open '" + tmp + "': " + std::strerror(errno));
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out)
-      throw OutputError("cannot write '" + tmp + "': " + std::strerror(errno));
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec)
-    throw OutputError("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
 }
 
 }  // namespace
@@ -330,7 +313,7 @@ void SphOutput::Impl::write_diagnostic(double t, const SphFrame& f, const std::s
   x += grid_xml("    ", "diagnostic", "diagnostic", "", 0, t);
   x += "  </Domain>\n</Xdmf>\n";
   const std::string path = (fs::path(dir) / "fluid_diagnostic.xmf").string();
-  write_text_file(path, path + ".tmp", x);
+  write_file_atomically(path, path + ".tmp", x);
 }
 
 // One Polyvertex grid. frame_index empty: the datasets of group_path hold one state (N[, 3]);
@@ -401,7 +384,7 @@ void SphOutput::Impl::write_xdmf() {
                   times[t]);
   }
   x += "    </Grid>\n  </Domain>\n</Xdmf>\n";
-  write_text_file(xmf_path, xmf_path + ".tmp", x);
+  write_file_atomically(xmf_path, xmf_path + ".tmp", x);
   xmf_frames = times.size();
   xmf_bytes = x.size();
   xmf_written_at = std::chrono::steady_clock::now();

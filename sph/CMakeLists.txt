@@ -12,6 +12,7 @@ add_library(kelp_sph
   wave_flume.cpp
   mdbc.cpp
   sps.cpp
+  field_sampler.cpp
   gauges.cpp
   scene.cpp
 )

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "sph/field_sampler.hpp"
 #include "sph/model.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/particles.hpp"
@@ -32,16 +33,10 @@ struct GaugeSpec {
   Real interval = 0;              // [s] between samples; 0: after every time step
 };
 
-// Kernel interpolation over the fluid particles of a bound ParticleSet.
-//   S(x)          = sum_j V_j W(x - x_j)                     (fluid fraction; V_j = m_j / rho_j)
-//   velocity(x)   = sum_j V_j v_j W(x - x_j) / S(x)          (Shepard-normalised)
-//   pressure(x)   = sum_j V_j p_j W(x - x_j) / S(x),  p_j = Tait EOS of rho_j
-//   elevation(x)  = the free-surface height z_s on the vertical line through x's horizontal
-//                   position: starting at the bottom of the domain, z rises in steps of dp/4
-//                   until S >= 1/2 (the water column is reached), then on until S < 1/2; z_s
-//                   is that crossing of S = 1/2, refined by bisection to 1e-6 dp. Spray or
-//                   droplets detached above the first surface are ignored (DualSPHysics'
-//                   GaugeSwl reads the same way, from its point0 upward).
+// Kernel interpolation over the fluid particles of a bound ParticleSet, by a FieldSampler
+// (sph/field_sampler.hpp: the fluid fraction S, Shepard-normalised velocity and pressure, the
+// free-surface elevation where S crosses 1/2 on the vertical, spray above it ignored) with the
+// particles' volumes V_j = m_j / rho_j and Tait EOS pressures.
 // Boundary particles are not summed, so within 2h of a wall S is short of the fluid beyond
 // the wall and the elevation reads low: place elevation gauges >= 2h from walls. Where no fluid
 // particle is within 2h (S = 0) velocity and pressure are NaN; elevation is NaN when the line meets
@@ -52,8 +47,8 @@ class GaugeSampler {
  public:
   GaugeSampler(const FluidModel<D>& model, const Domain<D>& domain);
 
-  // Bins p's fluid particles on the current positions (own cell grid of 2h cells) and computes
-  // their volumes and EOS pressures. Keeps a pointer to p: rebind after p changes.
+  // Bins p's fluid particles on the current positions and computes their volumes and EOS
+  // pressures. Keeps a pointer to p: rebind after p changes.
   void bind(const ParticleSet<D>& p);
 
   Vec<D> velocity(const Vec<D>& x) const;
@@ -64,23 +59,11 @@ class GaugeSampler {
   const ParticleSet<D>* bound() const { return p_; }
 
  private:
-  // Calls f(k, w) for every bound fluid particle k (index into the packed arrays) within 2h
-  // of x, w = W(|x - x_k|).
-  template <class F>
-  void for_each_near(const Vec<D>& x, F&& f) const;
-  Vec<D> nearest_image(const Vec<D>& d) const;
+  const FieldSampler<D>& field() const;
 
   FluidModel<D> model_;
-  Domain<D> domain_;
-  std::array<int, D> ncell_{};
-  Vec<D> csize_;
-  Vec<D> length_;
+  FieldSampler<D> field_;
   const ParticleSet<D>* p_ = nullptr;
-  std::vector<std::size_t> start_;  // cell -> first packed index, size ncells + 1
-  std::vector<Vec<D>> pos_;         // packed fluid data in cell order
-  std::vector<Vec<D>> vel_;
-  std::vector<Real> vol_;
-  std::vector<Real> press_;
 };
 
 // Thrown when a gauge file cannot be written; names the path and the reason.

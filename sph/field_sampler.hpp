@@ -1,0 +1,72 @@
+// Kernel interpolation of a particle field at arbitrary points over the cell grid of sph/:
+// the fluid fraction, Shepard-normalised velocity and pressure, the velocity gradient and
+// vorticity by a linearly corrected kernel gradient, and the free-surface elevation on a
+// vertical (S = 1/2). The in-run gauges (sph/gauges.hpp) and `kelp sample` (app/) use it.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <vector>
+
+#include "sph/kernel.hpp"
+#include "sph/neighbour_grid.hpp"
+#include "sph/types.hpp"
+
+namespace kelp::sph {
+
+// Over the bound particles j (positions x_j, velocities v_j, volumes V_j, pressures p_j):
+//   S(x)         = sum_j V_j W(x - x_j)                       (fluid fraction)
+//   velocity(x)  = sum_j V_j v_j W(x - x_j) / S(x)           (Shepard-normalised)
+//   pressure(x)  = sum_j V_j p_j W(x - x_j) / S(x)
+//   velocity_gradient(x): G = du/dx (G(k, l) = du_k/dx_l) from the fit u_j = a + G (x_j - x)
+//                 that satisfies both the Shepard sum and the kernel-gradient sum,
+//                   sum V_j W_j u_j       = a S + G sum V_j W_j (x_j - x)
+//                   sum V_j u_j grad W_j  = a sum V_j grad W_j + G sum V_j (x_j - x) grad W_j^T
+//                 (grad W_j = grad_x W(x - x_j)); exact for every linear field, at a free
+//                 surface too; NaN where that (D+1)^2 system is singular (too few particles).
+//   vorticity(x): curl of the velocity (3D); 2D (x-z plane): (0, du_x/dz - du_z/dx, 0).
+//   elevation(x): the free-surface height on the vertical through x's horizontal position:
+//                 from the bottom of the domain z rises in steps of dp/4 until S >= 1/2 (the
+//                 water column), then on until S < 1/2; that crossing is refined by bisection
+//                 to 1e-6 dp. Spray above the first surface is ignored (DualSPHysics'
+//                 GaugeSwl reads the same way). NaN when the line meets no fluid, the top of
+//                 the domain when the fluid reaches it.
+// Where no particle is within 2h (S = 0) velocity, pressure and the gradient are NaN.
+// Periodic axes of the domain use the nearest image.
+template <int D>
+class FieldSampler {
+ public:
+  using Matrix = Eigen::Matrix<Real, D, D>;
+
+  // The domain bounds the search (cells of >= 2h); points outside it see only the particles
+  // near its edge, which is right when every particle lies inside.
+  FieldSampler(const KernelFunction<D>& kernel, Real dp, const Domain<D>& domain);
+
+  // Takes the particles (equal lengths; std::invalid_argument otherwise) and bins them.
+  void bind(std::vector<Vec<D>> pos, std::vector<Vec<D>> vel, std::vector<Real> vol,
+            std::vector<Real> press);
+
+  Real fluid_fraction(const Vec<D>& x) const;
+  Vec<D> velocity(const Vec<D>& x) const;
+  Real pressure(const Vec<D>& x) const;
+  Matrix velocity_gradient(const Vec<D>& x) const;
+  Eigen::Vector3d vorticity(const Vec<D>& x) const;
+  Real elevation(const Vec<D>& x) const;
+
+  std::size_t size() const { return pos_.size(); }
+  const KernelFunction<D>& kernel() const { return kernel_; }
+  const Domain<D>& domain() const { return grid_.domain(); }
+
+ private:
+  // Calls f(j, d = x - x_j, r = |d|) for every bound particle within 2h of x.
+  template <class F>
+  void for_each_near(const Vec<D>& x, F&& f) const;
+
+  KernelFunction<D> kernel_;
+  Real dp_;
+  CellGrid<D> grid_;
+  std::vector<Vec<D>> pos_, vel_;
+  std::vector<Real> vol_, press_;
+};
+
+}  // namespace kelp::sph
