@@ -3,6 +3,8 @@ add_library(kelp_io
   run_output.cpp
   sph_output.cpp
   csv_table.cpp
+  sph_reader.cpp
+  sample_output.cpp
 )
 target_include_directories(kelp_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(kelp_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})

@@ -1,13 +1,15 @@
 // kelp: the command-line program. `kelp run CASE.xml --out DIR [--set KEY=VALUE ...]` runs a
 // case (stems or an SPH fluid scene); `kelp check` validates one; `kelp info` prints a fluid
 // scene's figures before running it; `kelp waves` compares a flume run's gauges with the target
-// wave; `kelp format` prints the case-file format reference.
+// wave; `kelp sample` samples a fluid run's field; `kelp format` prints the case-file format
+// reference.
 #include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "app/field_sample.hpp"
 #include "app/fluid_run.hpp"
 #include "app/stem_run.hpp"
 #include "casefile/parser.hpp"
@@ -31,6 +33,8 @@ const char* kUsage =
     "  kelp info CASE.xml [--set KEY=VALUE ...]   fluid scene: particles, h, c0, dt, memory\n"
     "  kelp waves CASE.xml RUN_DIR [--set KEY=VALUE ...] [--waves N] [--pair GAUGE,GAUGE]\n"
     "                         a flume run's gauges against the target Stokes wave\n"
+    "  kelp sample RUN_DIR (--points FILE | --line A B N | --plane A B C NU NV) ...\n"
+    "                         sample a fluid run's field (kelp sample --help)\n"
     "  kelp format            print the case-file format reference (Markdown)\n"
     "  kelp --help | --version\n"
     "--set overrides any case value, e.g. --set stem.segments=40 --set fluid.dp=0.005\n"
@@ -120,6 +124,14 @@ int main(int argc, char** argv) {
   if (argc >= 2 && std::string(argv[1]) == "--version") {
     std::cout << "kelp 0.1.0\n";
     return kExitOk;
+  }
+  if (argc >= 2 && std::string(argv[1]) == "sample") {
+    const std::vector<std::string> rest(argv + 2, argv + argc);
+    if (rest.size() == 1 && (rest[0] == "--help" || rest[0] == "-h")) {
+      std::cout << kelp::app::kSampleUsage;
+      return kExitOk;
+    }
+    return kelp::app::sample_command(rest, std::cout, std::cerr);
   }
   if (!parse_args(argc, argv, args, error)) {
     std::cerr << "kelp: " << error << "\n" << kUsage;

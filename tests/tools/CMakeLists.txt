@@ -14,3 +14,8 @@ add_test(NAME tools.kelp_coupled_cli COMMAND ${KELP_PYTHON} -m unittest -v test_
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(tools.kelp_coupled_cli PROPERTIES LABELS "tools;coupling" TIMEOUT 300
   ENVIRONMENT "KELP_BIN=$<TARGET_FILE:kelp>;KELP_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+# `kelp sample` against synthetic fluid.h5 files with known fields (test_sample_cli.py).
+add_test(NAME tools.kelp_sample COMMAND ${KELP_PYTHON} -m unittest -v test_sample_cli
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(tools.kelp_sample PROPERTIES LABELS tools TIMEOUT 300
+  ENVIRONMENT "KELP_BIN=$<TARGET_FILE:kelp>;PYTHONDONTWRITEBYTECODE=1")
