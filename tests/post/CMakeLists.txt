@@ -10,6 +10,15 @@ foreach(name io spectrum metrics phase numbers convergence cli)
 endforeach()
 set_tests_properties(post.cli PROPERTIES TIMEOUT 300)
 
+# The field figures (sensu, vorticity, render) through the real `kelp sample`, the overlays
+# (stokes, several spectra) and posture --measured, on synthetic runs with known fields.
+if(TARGET kelp)
+  add_test(NAME post.field_plots COMMAND ${KELP_PYTHON} -m unittest -v test_field_plots
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(post.field_plots PROPERTIES LABELS post TIMEOUT 600
+                       ENVIRONMENT "${KELP_POST_ENV};KELP_BIN=$<TARGET_FILE:kelp>")
+endif()
+
 # Smoke test on a real run: kelp runs the dynamic cantilever case, kelp-post draws it.
 if(TARGET kelp)
   add_test(NAME post.real_run_posture

@@ -96,3 +96,57 @@ CASE_XML = """<kelp name="cantilever_dynamic">
   <run mode="dynamic" end_time="4.3" output_interval="0.005"/>
 </kelp>
 """
+
+
+def make_wave_run(run_dir, dp=0.01, period=1.4, depth=0.35, wave_amplitude=0.03,
+                  stem_amplitude=0.02, periods=1.5, frames_per_period=20, circulation=0.02,
+                  core=0.04, x_range=(-0.6, 0.6)):
+    """A coupled run's output without running one: the cantilever of make_run (base at the
+    origin, swaying in x with the wave period) in a 2D fluid.h5 under a linear wave
+    eta = a cos(kx - wt) with its orbital velocity, plus a Lamb-Oseen vortex of circulation
+    Gamma and core radius rc centred on the tip (peak vorticity Gamma / (pi rc^2)). The
+    particles stand in columns dp apart, each column split into equal cells up to the
+    surface (volumes set through the density). Returns (times, the peak vorticity)."""
+    sys.path.insert(0, str(HERE.parent / "tools"))
+    from synthetic_fluid import RHO0, G, write_fluid_h5
+    from kelp_post import stokes
+    t = make_run(run_dir, amplitude=stem_amplitude, freq=1.0 / period,
+                 end_time=periods * period, dt=period / frames_per_period,
+                 case_name="synthetic_stem_in_waves")
+    import h5py
+    with h5py.File(Path(run_dir) / "results.h5", "r") as f:
+        tips = f["stems/stem/nodes"][:, -1, :]
+    k = stokes.wavenumber(period, depth)
+    w = 2 * math.pi / period
+    xc = np.arange(x_range[0] + 0.5 * dp, x_range[1] - 0.49 * dp, dp)
+    nz = int(round(depth / dp))
+    x = np.repeat(xc, nz)
+    frac = np.tile((np.arange(nz) + 0.5) / nz, xc.size)
+    pos, vel, press, rho = [], [], [], []
+    for n, tn in enumerate(t):
+        th = k * x - w * tn
+        surf = depth + wave_amplitude * np.cos(th)
+        z = frac * surf
+        u = wave_amplitude * w * np.cosh(k * z) / np.sinh(k * depth) * np.cos(th)
+        v = wave_amplitude * w * np.sinh(k * z) / np.sinh(k * depth) * np.sin(th)
+        rx, rz = x - tips[n, 0], z - tips[n, 2]
+        r2 = rx * rx + rz * rz + 1e-30
+        ut = circulation / (2 * math.pi) * (1 - np.exp(-r2 / core ** 2)) / r2  # u_theta / r
+        # omega_y = du/dz - dw/dx > 0 for (u, w) = ut (rz, -rx).
+        u, v = u + ut * rz, v - ut * rx
+        pos.append(np.stack([x, 0 * x, z], axis=1))
+        vel.append(np.stack([u, 0 * u, v], axis=1))
+        press.append(RHO0 * G * (surf - z))
+        rho.append(RHO0 * dp / (surf / nz))  # volume dp x (surf / nz)
+    write_fluid_h5(Path(run_dir) / "fluid.h5", 2, dp, np.array(pos), np.array(vel),
+                   np.array(press), times=t, density=np.array(rho))
+    return t, circulation / (math.pi * core ** 2)
+
+
+if __name__ == "__main__":
+    # /usr/bin/python3 tests/post/synthetic.py DIR: the synthetic stem-in-waves run in DIR
+    # (the run of tests/post/test_field_plots.py, for trying the field figures).
+    if len(sys.argv) != 2:
+        sys.exit("usage: synthetic.py DIR")
+    times, peak = make_wave_run(sys.argv[1])
+    print(f"wrote {sys.argv[1]}: {times.size} frames, vortex peak {peak:.4g} 1/s")

@@ -20,20 +20,20 @@ def lattice(dp, lo, hi, dim):
 
 
 def write_fluid_h5(path, dim, dp, pos, vel, pressure, times=(0.0,), kernel="Wendland",
-                   coefh=1.0, c0=20.0, boundary=None):
-    """Writes `path` with len(times) identical frames of the fluid particles (pos, vel:
-    (N, 3); pressure: (N,)) and optional boundary positions (kind 1, at rest)."""
+                   coefh=1.0, c0=20.0, density=None):
+    """Writes `path` with the fluid particles (pos, vel: (N, 3), pressure: (N,), the same in
+    every one of len(times) frames; or (F, N, 3) and (F, N): one per frame). The density is
+    the Tait EOS of the pressure unless given (the sampler takes the volumes rho0 dp^D / rho
+    from it)."""
     h = coefh * np.sqrt(dim) * dp
     b = c0 * c0 * RHO0 / GAMMA
-    rho = RHO0 * (1.0 + pressure / b) ** (1.0 / GAMMA)
-    kind = np.zeros(len(pos), dtype=np.uint8)
-    if boundary is not None and len(boundary):
-        pos = np.vstack([pos, boundary])
-        vel = np.vstack([vel, np.zeros_like(boundary)])
-        rho = np.concatenate([rho, np.full(len(boundary), RHO0)])
-        pressure = np.concatenate([pressure, np.zeros(len(boundary))])
-        kind = np.concatenate([kind, np.ones(len(boundary), dtype=np.uint8)])
-    n, f_count = len(pos), len(times)
+    pos, vel, pressure = (np.asarray(a, dtype=float) for a in (pos, vel, pressure))
+    rho = RHO0 * (1.0 + pressure / b) ** (1.0 / GAMMA) if density is None else np.asarray(density)
+    f_count = len(times)
+    if pos.ndim == 2:
+        pos, vel, pressure, rho = (np.repeat(a[None], f_count, axis=0)
+                                   for a in (pos, vel, pressure, rho))
+    n = pos.shape[1]
     with h5py.File(path, "w") as f:
         f.attrs["case_name"] = "synthetic"
         f.attrs["status"] = "completed"
@@ -43,9 +43,9 @@ def write_fluid_h5(path, dim, dp, pos, vel, pressure, times=(0.0,), kernel="Wend
         f.attrs["kernel"] = kernel
         g = f.create_group("fluid")
         g["time"] = np.asarray(times, dtype=float)
-        g["kind"] = kind
+        g["kind"] = np.zeros(n, dtype=np.uint8)
         g["id"] = np.arange(n, dtype=np.int64)
-        g["position"] = np.repeat(pos[None].astype(np.float32), f_count, axis=0)
-        g["velocity"] = np.repeat(vel[None].astype(np.float32), f_count, axis=0)
-        g["density"] = np.repeat(rho[None].astype(np.float32), f_count, axis=0)
-        g["pressure"] = np.repeat(pressure[None].astype(np.float32), f_count, axis=0)
+        g["position"] = pos.astype(np.float32)
+        g["velocity"] = vel.astype(np.float32)
+        g["density"] = rho.astype(np.float32)
+        g["pressure"] = pressure.astype(np.float32)

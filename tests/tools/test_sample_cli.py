@@ -133,8 +133,8 @@ class SampleCli(unittest.TestCase):
             err = np.abs(s["u_x_m_s"] - gamma * z)
             self.assertTrue(np.all(err < gamma * 2 * h), err)
             interior.append(err[inner].max())
-            print("\nshear dp %g: |u - gamma z| / (gamma dp) interior %.1e, near bed/surface %.3f" % (
-                dp, err[inner].max() / (gamma * dp), err.max() / (gamma * dp)))
+            print("\nshear dp %g: |u - gamma z| / (gamma dp) interior %.1e, near bed/surface "
+                  "%.3f" % (dp, err[inner].max() / (gamma * dp), err.max() / (gamma * dp)))
         # Interior: these points lie anywhere between lattice rows, where the kernel sum over a
         # lattice is not centred on the point (aliasing of the discrete sum, a fixed fraction
         # of dp at a fixed h/dp that depends on where the point falls, under 1 % of it for
@@ -156,8 +156,8 @@ class SampleCli(unittest.TestCase):
             exact = -2 * np.sin(k * pts[:, 0]) * np.sin(k * pts[:, 2])
             errs.append(np.abs(s["omega_y_1_s"] - exact).max())
         order = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
-        print("\ncellular vortex: max |omega error| (peak 2) at dp =", DPS, ["%.2e" % e for e in errs],
-              "order", ["%.2f" % o for o in order])
+        print("\ncellular vortex: max |omega error| (peak 2) at dp =", DPS,
+              ["%.2e" % e for e in errs], "order", ["%.2f" % o for o in order])
         self.assertTrue(np.all(order > 1.8), order)  # second order in dp
 
     def test_flat_and_sloped_free_surface(self):
@@ -205,7 +205,10 @@ class SampleCli(unittest.TestCase):
             self.assertEqual(f["sample/velocity"].shape, (2, 5, 7, 3))
             np.testing.assert_allclose(f["sample/vorticity"][..., 1], 2 * om, rtol=1e-5)
             p = f["sample/pressure"][1]
-            self.assertLess(np.abs(p - RHO0 * G * (H - pts[..., 2]))[1:-1].max(), 0.2 * RHO0 * G * dp)
+            # The rows 4 dp and more from bed and surface: the interior band of
+            # test_hydrostatic_pressure_converges.
+            err = np.abs(p - RHO0 * G * (H - pts[..., 2]))[1:-1]
+            self.assertLess(err.max(), 0.01 * RHO0 * G * dp)
             self.assertEqual(f["sample/pressure"].attrs["units"], "Pa")
         with open(os.path.join(d, "sample_plane.xmf")) as f:
             xmf = f.read()

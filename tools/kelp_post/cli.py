@@ -7,9 +7,11 @@ print ``kelp-post: error: <message>`` on stderr and exit with status 2.
 import argparse
 import sys
 
+import numpy as np
+
 from . import __version__
-from . import convergence, metrics, numbers, phase, posture, series, spectrum
-from .io import PostError, Source, load_run, output_dir, read_csv, write_csv
+from . import convergence, metrics, numbers, phase, posture, series, spectrum, stokes
+from .io import PostError, Source, gauge_path, load_run, output_dir, read_csv, write_csv
 
 PROG = "kelp-post"
 
@@ -58,13 +60,17 @@ def cmd_posture(a):
     t0, t1 = posture.window(stem.time, a.t0, a.t1, a.period)
     idx = posture.frames(stem.time, t0, t1, a.count)
     ref = None
-    if a.reference_tips:
-        tab = read_csv(a.reference_tips)
+    if a.reference_tips and a.measured:
+        raise PostError("--measured and --reference-tips exclude each other")
+    tips = a.measured or a.reference_tips
+    if tips:
+        tab = read_csv(tips)
         i, j = posture.plane_axes(a.plane)
         ref = (tab.get(f"{'xyz'[i]}_m"), tab.get(f"{'xyz'[j]}_m"))
     from . import plotting
     fig = plotting.plot_posture(stem, idx, a.plane, ref,
-                                a.title or f"{run.attrs.get('case_name', '')}: stem '{stem.name}'")
+                                a.title or f"{run.attrs.get('case_name', '')}: stem '{stem.name}'",
+                                "measured tip" if a.measured else "reference tip")
     out = output_dir(a.out, run.directory)
     _report(plotting.save(fig, out, f"posture_{_safe(stem.name)}", a.pdf))
 
@@ -84,7 +90,9 @@ def cmd_series(a):
 
 # ------------------------------------------------------------------ spectrum
 def cmd_spectrum(a):
-    src = Source(a.source, a.stem)
+    if len(a.source) > 1:
+        return _spectra(a)
+    src = Source(a.source[0], a.stem)
     t, y = src.series(a.column)
     window = a.window or ("none" if a.period else "hann")
     spec = spectrum.amplitude_spectrum(t, y, a.period, window)
@@ -100,6 +108,133 @@ def cmd_spectrum(a):
     fig = plotting.plot_spectrum(spec, peaks, a.column, plotting.unit_of(a.column), a.title)
     out = output_dir(a.out, src.directory)
     _report(plotting.save(fig, out, f"spectrum_{_safe(a.column)}", a.pdf))
+
+
+def _labels(a, n):
+    if a.labels is None:
+        return [str(s) for s in a.source]
+    labels = a.labels.split(",")
+    if len(labels) != n:
+        raise PostError(f"--labels has {len(labels)} names for {n} sources")
+    return labels
+
+
+def _spectra(a):
+    """Several sources: their spectra overlaid in one figure, peaks printed per source."""
+    from . import plotting
+    labels = _labels(a, len(a.source))
+    window = a.window or ("none" if a.period else "hann")
+    specs = []
+    for path, label in zip(a.source, labels):
+        t, y = Source(path, a.stem).series(a.column)
+        spec = spectrum.amplitude_spectrum(t, y, a.period, window)
+        specs.append(spec)
+        print(f"{label}: {a.column}, {spec.duration:g} s analysed, df = {spec.df:.6g} Hz")
+        print(spectrum.peaks_text(spectrum.find_peaks(spec, a.peaks),
+                                  plotting.unit_of(a.column).strip(" []")))
+    fig = plotting.plot_spectra(specs, labels, a.column, plotting.unit_of(a.column), a.title)
+    out = output_dir(a.out, Source(a.source[0], a.stem).directory)
+    _report(plotting.save(fig, out, f"spectra_{_safe(a.column)}", a.pdf))
+
+
+# -------------------------------------------------------------------- stokes
+def cmd_stokes(a):
+    """Phase-averaged eta and u of several runs' gauges against second-order Stokes."""
+    labels = _labels(a, len(a.source))
+    rows = []
+    for path, label in zip(a.source, labels):
+        te, ze = Source(gauge_path(path, a.eta_gauge)).series(a.eta_column)
+        tu, uu = Source(gauge_path(path, a.u_gauge)).series(a.u_column)
+        b = phase.boundaries_from_period(te, a.period, a.t0)
+        e = phase.phase_average(te, ze - a.depth, b, a.bins)
+        u = phase.phase_average(tu, uu, b, a.bins)
+        shift = stokes.crest_phase(e.phase, e.mean - e.mean.mean())
+        ph = (e.phase - shift) % 1.0
+        order = ph.argsort()
+        rows.append((f"{label} ({e.n_cycles} cycles)", ph[order], e.mean[order], u.mean[order]))
+        print(f"{label}: {e.n_cycles} cycles; eta {e.mean.min():.4g} .. {e.mean.max():.4g} m "
+              f"(H {e.mean.max() - e.mean.min():.4g} m), u {u.mean.min():.4g} .. "
+              f"{u.mean.max():.4g} m/s; crest at t/T = {shift:.3f} moved to 0")
+    phi = (0.5 + np.arange(200)) / 200
+    theory = (phi, stokes.eta(phi, a.height, a.period, a.depth),
+              stokes.velocity(phi, a.height, a.period, a.depth, a.u_z))
+    from . import plotting
+    fig = plotting.plot_stokes(rows, theory, a.title or
+                               f"H = {a.height:g} m, T = {a.period:g} s, h = {a.depth:g} m, "
+                               f"u at z = {a.u_z:g} m")
+    out = output_dir(a.out, a.source[0])
+    _report(plotting.save(fig, out, "stokes_eta_u", a.pdf))
+
+
+# --------------------------------------------------------------------- field
+def _field_run(a):
+    from . import field
+    run = load_run(a.run_dir)
+    return field, run, run.stem(a.stem), field.kelp_program(a.kelp)
+
+
+def _save_field(a, run, stem, what, draw, default_title):
+    """Draws a field figure (draw(title) -> Figure) into WHAT_<stem>.png."""
+    fig = draw(a.title or f"{run.attrs.get('case_name', '')}: {default_title}")
+    _report(plotting_module().save(fig, output_dir(a.out, run.directory),
+                                   f"{what}_{_safe(stem.name)}", a.pdf))
+
+
+def plotting_module():
+    from . import plotting
+    return plotting
+
+
+def cmd_sensu(a):
+    field, run, stem, kelp = _field_run(a)
+    t1 = a.t1
+    t0 = a.t0 if a.period is None else (
+        (t1 if t1 is not None else field.fluid_info(run.directory).times[-1]) - a.period)
+    sn = field.sensu(kelp, run.directory, stem, t0, t1)
+    rel = sn.relative
+    print(f"sensu: {sn.time.size} instants ({int(sn.forward.sum())} forward, "
+          f"{int((~sn.forward).sum())} recoil), u_fluid - u_stem from {rel.min():.4g} to "
+          f"{rel.max():.4g} m/s")
+    _save_field(a, run, stem, "sensu", lambda title: plotting_module().plot_sensu(sn, title),
+                f"stem '{stem.name}', t = {sn.time[0]:.4g}-{sn.time[-1]:.4g} s")
+
+
+def cmd_vorticity(a):
+    field, run, stem, kelp = _field_run(a)
+    if a.times:
+        times = a.times
+    else:
+        t_end = field.fluid_info(run.directory).times[-1]
+        t0 = None if a.period is None else t_end - a.period
+        times = field.two_postures(field.sensu(kelp, run.directory, stem, t0, None))
+        print(f"postures: flow and stem together at t = {times[0]:.4g} s, most different at "
+              f"t = {times[1]:.4g} s")
+    planes = field.vorticity_planes(kelp, run.directory, stem, times, a.half_width)
+    for p in planes:
+        w = p.omega_y[np.isfinite(p.omega_y)]
+        print(f"t = {p.time:.4g} s: omega_y from {w.min():.4g} to {w.max():.4g} 1/s")
+    _save_field(a, run, stem, "vorticity",
+                lambda title: plotting_module().plot_vorticity(planes, title),
+                f"y-vorticity on the xz plane of stem '{stem.name}'")
+
+
+def cmd_render(a):
+    if a.phases < 1:
+        raise PostError(f"--phases must be at least 1, got {a.phases}")
+    field, run, stem, kelp = _field_run(a)
+    xr = None
+    if a.xlim:
+        try:
+            xr = tuple(float(v) for v in a.xlim.split(","))
+        except ValueError:
+            xr = ()
+        if len(xr) != 2 or not xr[0] < xr[1]:
+            raise PostError(f"--xlim needs X0,X1 with X0 < X1, got '{a.xlim}'")
+    r = field.render(kelp, run.directory, stem, a.period, a.phases, xr)
+    print(f"render: {len(r.time)} phases, t = {r.time[0]:.4g}-{r.time[-1]:.4g} s, surface "
+          f"{np.nanmin(r.surface):.4g} .. {np.nanmax(r.surface):.4g} m")
+    _save_field(a, run, stem, "render", lambda title: plotting_module().plot_render(r, title),
+                f"free surface and stem '{stem.name}' over a period of {a.period:g} s")
 
 
 # --------------------------------------------------------------------- phase
@@ -214,6 +349,9 @@ def build_parser():
                    help="projection plane (default xz)")
     s.add_argument("--reference-tips", metavar="REF.csv",
                    help="reference tip positions, CSV with x_m,z_m columns (hollow rings)")
+    s.add_argument("--measured", metavar="FILE.csv",
+                   help="measured tip positions, CSV with x_m,z_m columns (hollow rings, "
+                        "labelled 'measured tip')")
     s.set_defaults(func=cmd_posture)
 
     s = sub.add_parser("series", help="tip displacement x, z and total horizontal force",
@@ -230,9 +368,11 @@ def build_parser():
                        description="Amplitude-correct single-sided spectrum (a sine of "
                        "amplitude A peaks at A) over the last whole number of periods, or "
                        "windowed (default hann). The mean is removed first.")
-    s.add_argument("source", metavar="FILE_OR_RUN", help="CSV file, results.h5 or run directory")
+    s.add_argument("source", metavar="FILE_OR_RUN", nargs="+",
+                   help="CSV file, results.h5 or run directory; several: spectra overlaid")
     _common(s)
     s.add_argument("--column", required=True, metavar="COL", help="column to analyse")
+    s.add_argument("--labels", metavar="A,B,...", help="legend names of several sources")
     g = s.add_mutually_exclusive_group()
     g.add_argument("--period", type=_positive, metavar="T",
                    help="trim to the last whole number of periods T [s] (no window)")
@@ -240,6 +380,72 @@ def build_parser():
                    help="window over the whole record (default hann without --period)")
     s.add_argument("--peaks", type=int, default=5, help="peaks to label and print (default 5)")
     s.set_defaults(func=cmd_spectrum)
+
+    s = sub.add_parser("stokes", help="phase-averaged eta and u of runs against Stokes",
+                       description="Phase-averaged surface elevation and horizontal velocity "
+                       "of one or more runs (their gauges), each shifted to put its crest at "
+                       "phase 0, overlaid on second-order Stokes theory.")
+    s.add_argument("source", metavar="RUN_DIR", nargs="+", help="run directories")
+    _common(s, stem=False)
+    s.add_argument("--labels", metavar="A,B,...", help="legend names of the sources")
+    s.add_argument("--period", type=_positive, required=True, metavar="T", help="wave period [s]")
+    s.add_argument("--height", type=_positive, required=True, metavar="H", help="wave height [m]")
+    s.add_argument("--depth", type=_positive, required=True, metavar="h",
+                   help="still-water depth [m] (eta = surface z - h)")
+    s.add_argument("--u-z", type=float, required=True, metavar="Z",
+                   help="height of the velocity gauge above the bed [m]")
+    s.add_argument("--eta-gauge", required=True, metavar="NAME",
+                   help="the elevation gauge: RUN_DIR/gauge_NAME.csv")
+    s.add_argument("--u-gauge", required=True, metavar="NAME",
+                   help="the velocity gauge: RUN_DIR/gauge_NAME.csv")
+    s.add_argument("--eta-column", default="surface_z_m",
+                   help="surface column (default surface_z_m, the elevation gauges' column)")
+    s.add_argument("--u-column", default="vx_m_s", help="velocity column (default vx_m_s)")
+    s.add_argument("--t0", type=float, help="ignore cycles starting before t0 [s]")
+    s.add_argument("--bins", type=int, default=50, help="phase bins per cycle (default 50)")
+    s.set_defaults(func=cmd_stokes)
+
+    def field_parser(name, help_text, description):
+        f = sub.add_parser(name, help=help_text, description=description)
+        f.add_argument("run_dir", metavar="RUN_DIR", help="a fluid run with a stem "
+                       "(fluid.h5 and results.h5)")
+        _common(f)
+        f.add_argument("--kelp", metavar="PATH",
+                       help="the kelp program (default $KELP_BIN, else build/tools/kelp)")
+        return f
+
+    s = field_parser("sensu", "relative velocity along the stem over a swing (folding fan)",
+                     "u_fluid - u_stem (x) at every segment centre (the fluid sampled there "
+                     "by kelp sample, the stem's own segment velocity), drawn on the stem's "
+                     "centrelines of the forward swing (tip moving in +x) and the recoil swing.")
+    s.add_argument("--t0", type=float, help="window start [s] (default: first frame)")
+    s.add_argument("--t1", type=float, help="window end [s] (default: last frame)")
+    s.add_argument("--period", type=_positive, metavar="T",
+                   help="draw the last period [t1 - T, t1] instead of --t0")
+    s.set_defaults(func=cmd_sensu)
+
+    s = field_parser("vorticity", "y-vorticity on the stem's xz plane with its centreline",
+                     "omega_y (kelp sample --plane) on the xz plane through the stem's base "
+                     "at chosen times, or at the study's two postures: flow and stem moving "
+                     "together, and their velocities most different (least and most mean "
+                     "|u_fluid - u_stem| over the stem).")
+    s.add_argument("--times", type=lambda v: [float(x) for x in v.split(",")],
+                   metavar="T1,T2,...", help="times [s] (default: the two postures)")
+    s.add_argument("--period", type=_positive, metavar="T",
+                   help="look for the two postures in the last period only")
+    s.add_argument("--half-width", type=_positive, metavar="W",
+                   help="x within W of the base [m] (default 1.2 stem lengths)")
+    s.set_defaults(func=cmd_vorticity)
+
+    s = field_parser("render", "free surface and stem posture at phases of a cycle",
+                     "The free surface along x through the stem's base (kelp sample "
+                     "elevation) with the water shaded, and the stem's centreline, at "
+                     "--phases equally spaced phases of the last period of the fluid record.")
+    s.add_argument("--period", type=_positive, required=True, metavar="T", help="wave period [s]")
+    s.add_argument("--phases", type=int, default=5, metavar="K", help="panels (default 5)")
+    s.add_argument("--xlim", metavar="X0,X1",
+                   help="x range [m] (default the base +- 4 stem lengths, within the fluid)")
+    s.set_defaults(func=cmd_render)
 
     s = sub.add_parser("phase", help="phase average over cycles (mean and spread)",
                        description="Phase average over cycles of a given period or between "

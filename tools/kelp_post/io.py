@@ -271,6 +271,16 @@ class Source:
         return table.time, table.get(column)
 
 
+def gauge_path(run_dir, name):
+    """RUN_DIR/gauge_<name>.csv, which must exist."""
+    path = Path(run_dir) / f"gauge_{name}.csv"
+    if not path.is_file():
+        have = sorted(p.name[6:-4] for p in Path(run_dir).glob("gauge_*.csv"))
+        raise PostError(f"gauge '{name}' not found: {path} (gauges there: "
+                        f"{', '.join(have) or 'none'})")
+    return path
+
+
 def output_dir(args_out, source_path):
     """The --out directory, else the run directory (or the directory of a file)."""
     if args_out:

@@ -4,6 +4,7 @@ Agg canvas (no pyplot, no display needed)."""
 from pathlib import Path
 
 import matplotlib
+import matplotlib.colors
 import matplotlib.ticker
 from matplotlib.figure import Figure
 
@@ -54,7 +55,7 @@ def _legend_above(ax, title=""):
               title=title or None, title_fontsize=9, alignment="left")
 
 
-def plot_posture(stem, indices, plane="xz", ref_tips=None, title=""):
+def plot_posture(stem, indices, plane="xz", ref_tips=None, title="", ref_label="reference tip"):
     i, j = posture_mod.plane_axes(plane)
     xy = posture_mod.centrelines(stem.nodes, indices, plane)
     alphas = posture_mod.fade(len(indices))
@@ -70,7 +71,7 @@ def plot_posture(stem, indices, plane="xz", ref_tips=None, title=""):
                       f"t = {stem.time[indices[0]]:.3g}-{stem.time[indices[-1]]:.3g} s")
         if ref_tips is not None:
             ax.plot(ref_tips[0], ref_tips[1], "o", mfc="none", mec=REF_COLOUR, ms=6,
-                    label="reference tip")
+                    label=ref_label)
         names = "xyz"
         ax.set_xlabel(f"{names[i]} [m]")
         ax.set_ylabel(f"{names[j]} [m]")
@@ -175,3 +176,130 @@ def unit_of(column):
         if c.endswith(suffix):
             return f" [{unit}]"
     return ""
+
+
+# ------------------------------------------------------------- field figures
+def _centreline(ax, nodes, **kw):
+    ax.plot(nodes[:, 0], nodes[:, 2], color=kw.pop("color", "black"), **kw)
+    ax.plot(nodes[-1, 0], nodes[-1, 2], "o", color="black", ms=3.5)
+
+
+def plot_sensu(sn, title=""):
+    """Folding fan: the stem's centrelines of the forward and the recoil swing, each
+    segment coloured by u_fluid - u_stem (x), so colour is drawn only where the stem passes."""
+    import numpy as np
+    from matplotlib.collections import LineCollection
+    rel = sn.relative
+    vmax = float(np.nanmax(np.abs(rel))) if np.any(np.isfinite(rel)) else 1.0
+    vmax = vmax if vmax > 0 else 1.0
+    fig, axes = figure(1, 2, size=(6.4, 4.2), sharey=True)
+    nodes = sn.nodes
+    pad_z = 0.05 * np.ptp(nodes[..., 2])
+    pad_x = 0.1 * np.ptp(nodes[..., 0]) or pad_z
+    with matplotlib.rc_context(STYLE):
+        for ax, sel, name in ((axes[0, 0], sn.forward, "forward swing (tip u > 0)"),
+                              (axes[0, 1], ~sn.forward, "recoil swing (tip u < 0)")):
+            segs = [np.stack([nodes[f, k, [0, 2]], nodes[f, k + 1, [0, 2]]])
+                    for f in np.flatnonzero(sel) for k in range(nodes.shape[1] - 1)]
+            vals = rel[sel].ravel()
+            lc = LineCollection(segs, cmap="coolwarm", linewidths=2.5,
+                                norm=matplotlib.colors.Normalize(-vmax, vmax))
+            lc.set_array(vals)
+            ax.add_collection(lc)
+            ax.plot(nodes[0, 0, 0], nodes[0, 0, 2], "s", color="0.3", ms=5)
+            ax.set_xlim(nodes[..., 0].min() - pad_x, nodes[..., 0].max() + pad_x)
+            ax.set_ylim(nodes[..., 2].min() - pad_z, nodes[..., 2].max() + pad_z)
+            ax.set_xlabel("x [m] (scale not z's)")
+            ax.set_title(f"{name}: {int(sel.sum())} instants", loc="left")
+        axes[0, 0].set_ylabel("z [m]")
+        cb = fig.colorbar(lc, ax=axes[0, :], shrink=0.9)
+        cb.set_label("u_fluid - u_stem (x) [m/s]")
+        if title:
+            fig.suptitle(title, x=0.02, ha="left", fontsize=9)
+    return fig
+
+
+def plot_vorticity(planes, title=""):
+    """omega_y on the xz plane at each time, with the stem's centreline."""
+    import numpy as np
+    finite = [np.abs(p.omega_y[np.isfinite(p.omega_y)]) for p in planes]
+    vmax = max((float(f.max()) for f in finite if f.size), default=1.0) or 1.0
+    fig, axes = figure(len(planes), 1, size=(6.0, 2.6 * len(planes) + 0.6), sharex=True)
+    with matplotlib.rc_context(STYLE):
+        for ax, p in zip(axes[:, 0], planes):
+            ax.grid(False)
+            m = ax.pcolormesh(p.x, p.z, p.omega_y, cmap="RdBu_r", vmin=-vmax, vmax=vmax,
+                              shading="nearest")
+            _centreline(ax, p.nodes, lw=2.0)
+            ax.set_xlim(p.x[0], p.x[-1])
+            ax.set_ylim(p.z[0], p.z[-1])
+            ax.set_aspect("equal", adjustable="box")
+            ax.set_ylabel("z [m]")
+            ax.set_title(f"t = {p.time:.4g} s", loc="left")
+        axes[-1, 0].set_xlabel("x [m]")
+        cb = fig.colorbar(m, ax=axes[:, 0], shrink=0.9)
+        cb.set_label("vorticity ω_y [1/s]")
+        if title:
+            fig.suptitle(title, x=0.02, ha="left", fontsize=9)
+    return fig
+
+
+def plot_render(r, title=""):
+    """Free surface (water shaded) and stem posture at each phase, one panel per phase."""
+    import numpy as np
+    k = len(r.time)
+    fig, axes = figure(k, 1, size=(6.4, 1.35 * k + 0.7), sharex=True)
+    top = float(np.nanmax(r.surface))
+    z_hi = max(top, float(r.nodes[..., 2].max()))
+    z_lo = r.bed
+    with matplotlib.rc_context(STYLE):
+        for i, ax in enumerate(axes[:, 0]):
+            s = r.surface[i]
+            ax.fill_between(r.x, z_lo, s, color="#9ecae1", lw=0)
+            ax.plot(r.x, s, color="#08519c", lw=1.0)
+            _centreline(ax, r.nodes[i], color="#006d2c", lw=2.2)
+            ax.set_xlim(r.x[0], r.x[-1])
+            ax.set_ylim(z_lo, z_hi + 0.08 * (z_hi - z_lo))
+            ax.set_ylabel("z [m]")
+            ax.text(0.01, 0.92, f"t/T = {r.phase[i]:.2f}  (t = {r.time[i]:.4g} s)",
+                    transform=ax.transAxes, va="top", fontsize=8)
+        axes[-1, 0].set_xlabel("x [m]")
+        if title:
+            fig.suptitle(title, x=0.02, ha="left", fontsize=9)
+    return fig
+
+
+def plot_stokes(rows, theory, title=""):
+    """Phase-averaged eta and u of several runs (colours) and Stokes theory (black dashed).
+    rows: (label, phase, eta, u); theory: (phase, eta, u)."""
+    fig, axes = figure(2, 1, size=(6.0, 4.8), sharex=True)
+    with matplotlib.rc_context(STYLE):
+        for n, (label, ph, e, u) in enumerate(rows):
+            axes[0, 0].plot(ph, e, color=f"C{n}", label=label)
+            axes[1, 0].plot(ph, u, color=f"C{n}")
+        axes[0, 0].plot(theory[0], theory[1], "--", color=REF_COLOUR, lw=1.0,
+                        label="Stokes 2nd order")
+        axes[1, 0].plot(theory[0], theory[2], "--", color=REF_COLOUR, lw=1.0)
+        axes[0, 0].set_ylabel("η [m]")
+        axes[1, 0].set_ylabel("u [m/s]")
+        axes[1, 0].set_xlabel("phase t/T [-] (crest at 0)")
+        axes[1, 0].set_xlim(0, 1)
+        _legend_above(axes[0, 0], title)
+    return fig
+
+
+def plot_spectra(specs, labels, column, unit_label, title=""):
+    """Amplitude spectra of several runs overlaid."""
+    fig, axes = figure()
+    ax = axes[0, 0]
+    with matplotlib.rc_context(STYLE):
+        fmax = 0.0
+        for n, (spec, label) in enumerate(zip(specs, labels)):
+            ax.plot(spec.freq, spec.amplitude, color=f"C{n}", lw=1.0, label=label)
+            fmax = max(fmax, float(spec.freq[int(spec.amplitude[1:].argmax()) + 1]))
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel(f"amplitude of {column}{unit_label}")
+        ax.set_xlim(0, min(max(s.freq[-1] for s in specs), 5 * fmax if fmax > 0 else 1e9))
+        ax.legend(loc="best")
+        _title(ax, title or f"{column}: single-sided amplitude spectra")
+    return fig
