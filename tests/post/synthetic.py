@@ -106,7 +106,8 @@ def make_wave_run(run_dir, dp=0.01, period=1.4, depth=0.35, wave_amplitude=0.03,
     eta = a cos(kx - wt) with its orbital velocity, plus a Lamb-Oseen vortex of circulation
     Gamma and core radius rc centred on the tip (peak vorticity Gamma / (pi rc^2)). The
     particles stand in columns dp apart, each column split into equal cells up to the
-    surface (volumes set through the density). Returns (times, the peak vorticity)."""
+    surface (volumes set through the density); gauges gauge_eta_stem.csv and
+    gauge_u_stem_z0175.csv at x = 0. Returns (times, the peak vorticity)."""
     sys.path.insert(0, str(HERE.parent / "tools"))
     from synthetic_fluid import RHO0, G, write_fluid_h5
     from kelp_post import stokes
@@ -140,6 +141,14 @@ def make_wave_run(run_dir, dp=0.01, period=1.4, depth=0.35, wave_amplitude=0.03,
         rho.append(RHO0 * dp / (surf / nz))  # volume dp x (surf / nz)
     write_fluid_h5(Path(run_dir) / "fluid.h5", 2, dp, np.array(pos), np.array(vel),
                    np.array(press), times=t, density=np.array(rho))
+    # Gauges at the stem (x = 0) as a fluid run writes them: the linear wave's surface and
+    # its u at z = 0.175 m, every 0.01 s.
+    tg = np.arange(0.0, t[-1] + 1e-9, 0.01)
+    write_csv(Path(run_dir) / "gauge_eta_stem.csv",
+              {"time_s": tg, "surface_z_m": depth + wave_amplitude * np.cos(w * tg)})
+    write_csv(Path(run_dir) / "gauge_u_stem_z0175.csv", {
+        "time_s": tg, "vx_m_s": wave_amplitude * w * math.cosh(k * 0.175)
+        / math.sinh(k * depth) * np.cos(w * tg)})
     return t, circulation / (math.pi * core ** 2)
 
 
