@@ -19,7 +19,7 @@ gtest_discover_tests(test_sph PROPERTIES LABELS sph ENVIRONMENT OMP_NUM_THREADS=
                      DISCOVERY_TIMEOUT 60)
 
 # The SPH front end: gauges, the XML scene builder (sph/scene.*), label "sph".
-add_executable(test_sph_front test_gauges.cpp test_scene.cpp)
+add_executable(test_sph_front test_gauges.cpp test_field_sampler.cpp test_scene.cpp)
 target_link_libraries(test_sph_front PRIVATE GTest::gtest_main kelp_sph kelp_casefile kelp_warnings)
 target_compile_definitions(test_sph_front PRIVATE KELP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_sph_front PROPERTIES LABELS sph ENVIRONMENT OMP_NUM_THREADS=1
