@@ -13,8 +13,9 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 TOOLS = HERE.parent.parent / "tools"
 KELP_POST = TOOLS / "kelp-post"
-if str(TOOLS) not in sys.path:
-    sys.path.insert(0, str(TOOLS))
+for _path in (TOOLS, HERE.parent / "tools"):  # kelp_post; tests/tools/synthetic_fluid.py
+    if str(_path) not in sys.path:
+        sys.path.insert(0, str(_path))
 
 BETA1_L = 1.8751040687119611  # first root of cos(x) cosh(x) = -1
 
@@ -108,7 +109,6 @@ def make_wave_run(run_dir, dp=0.01, period=1.4, depth=0.35, wave_amplitude=0.03,
     particles stand in columns dp apart, each column split into equal cells up to the
     surface (volumes set through the density); gauges gauge_eta_stem.csv and
     gauge_u_stem_z0175.csv at x = 0. Returns (times, the peak vorticity)."""
-    sys.path.insert(0, str(HERE.parent / "tools"))
     from synthetic_fluid import RHO0, G, write_fluid_h5
     from kelp_post import stokes
     t = make_run(run_dir, amplitude=stem_amplitude, freq=1.0 / period,

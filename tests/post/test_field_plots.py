@@ -38,12 +38,12 @@ def vortex_u(x, z, cx, cz):
     return GAMMA / (2 * math.pi) * (1 - np.exp(-r2 / CORE ** 2)) / r2 * rz
 
 
-def kernel_variance(h):
-    """Per-axis second moment of the 2D Wendland kernel of smoothing length h."""
+def kernel_variance(h, dim=2):
+    """Per-axis second moment of the Wendland kernel of smoothing length h in 2D or 3D."""
     r = np.linspace(0, 2 * h, 20001)
     q = r / h
-    w = (1 - q / 2) ** 4 * (2 * q + 1) * r
-    return np.trapz(r * r * w, r) / np.trapz(w, r) / 2
+    w = (1 - q / 2) ** 4 * (2 * q + 1) * r ** (dim - 1)
+    return np.trapz(r * r * w, r) / np.trapz(w, r) / dim
 
 
 @unittest.skipUnless(KELP and os.access(KELP, os.X_OK), "KELP_BIN (the kelp program) not set")
@@ -170,6 +170,50 @@ class FieldPlots(unittest.TestCase):
             self.assertEqual(r.returncode, 2, (args, r.stderr))
             self.assertIn(text, r.stderr)
             self.assertNotIn("Traceback", r.stderr)
+
+
+@unittest.skipUnless(KELP and os.access(KELP, os.X_OK), "KELP_BIN (the kelp program) not set")
+class VorticitySlices(unittest.TestCase):
+    """vorticity --heights on a 3D run: a still, upright stem at the origin inside a vertical
+    Lamb-Oseen vortex (omega_z peak Gamma / (pi rc^2)) in a 3D lattice block of water."""
+
+    def test_xy_slice_shows_the_vortex_around_the_stem(self):
+        from synthetic_fluid import RHO0, G, lattice, write_fluid_h5
+        with tempfile.TemporaryDirectory() as tmp:
+            d = Path(tmp) / "vortex3d"
+            t = synthetic.make_run(d, amplitude=0.0, freq=1.0, end_time=0.2, dt=0.1)
+            dp = 0.01
+            pos = lattice(dp, (-0.12, -0.12, 0), (0.12, 0.12, 0.1), 3)
+            r2 = pos[:, 0] ** 2 + pos[:, 1] ** 2 + 1e-30
+            ut = GAMMA / (2 * math.pi) * (1 - np.exp(-r2 / CORE ** 2)) / r2
+            vel = np.stack([-ut * pos[:, 1], ut * pos[:, 0], 0 * ut], axis=1)
+            write_fluid_h5(d / "fluid.h5", 3, dp, pos, vel, RHO0 * G * (0.1 - pos[:, 2]),
+                           times=t)
+            stem = load_run(d).stem()
+            slices = field.vorticity_slices(KELP, d, stem, [0.1], [0.05], half_width=0.1)
+            self.assertEqual(len(slices), 1)
+            s = slices[0]
+            self.assertEqual((s.time, s.height), (0.1, 0.05))
+            self.assertEqual(s.stem_xy, (0.0, 0.0))
+            expect = GAMMA / (math.pi * (CORE ** 2 + 2 * kernel_variance(math.sqrt(3) * dp, 3)))
+            j, i = np.unravel_index(np.nanargmax(s.omega_z), s.omega_z.shape)
+            self.assertAlmostEqual(s.omega_z[j, i] / expect, 1.0, delta=0.01)
+            self.assertLess(math.hypot(s.x[i], s.y[j]), dp)
+            fig = plotting.plot_vorticity_slices(slices)
+            ax = fig.axes[0]
+            vmax = np.nanmax(np.abs(s.omega_z))
+            self.assertEqual(ax.collections[0].get_clim(), (-vmax, vmax))
+            self.assertEqual((ax.lines[0].get_xdata()[0], ax.lines[0].get_ydata()[0]), (0, 0))
+            self.assertEqual(ax.get_xlim(), (s.x[0], s.x[-1]))
+            r = kelp_post("vorticity", d, "--times", 0.1, "--heights", 0.05, "--kelp", KELP)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertTrue((d / "vorticity_xy_stem.png").read_bytes().startswith(PNG_MAGIC))
+            # A 2D run has no xy slices.
+            d2 = Path(tmp) / "waves2d"
+            synthetic.make_wave_run(d2, periods=0.5)
+            r = kelp_post("vorticity", d2, "--times", 0.0, "--heights", 0.1, "--kelp", KELP)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("xy slices (--heights) need a 3D run", r.stderr)
 
 
 class Overlays(unittest.TestCase):

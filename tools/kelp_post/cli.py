@@ -216,6 +216,12 @@ def cmd_vorticity(a):
     _save_field(a, run, stem, "vorticity",
                 lambda title: plotting_module().plot_vorticity(planes, title),
                 f"y-vorticity on the xz plane of stem '{stem.name}'")
+    if a.heights:
+        slices = field.vorticity_slices(kelp, run.directory, stem, times, a.heights,
+                                        a.half_width)
+        _save_field(a, run, stem, "vorticity_xy",
+                    lambda title: plotting_module().plot_vorticity_slices(slices, title),
+                    f"z-vorticity on xy slices around stem '{stem.name}'")
 
 
 def cmd_render(a):
@@ -434,7 +440,10 @@ def build_parser():
     s.add_argument("--period", type=_positive, metavar="T",
                    help="look for the two postures in the last period only")
     s.add_argument("--half-width", type=_positive, metavar="W",
-                   help="x within W of the base [m] (default 1.2 stem lengths)")
+                   help="x (and y) within W of the base [m] (default 1.2 stem lengths)")
+    s.add_argument("--heights", type=lambda v: [float(x) for x in v.split(",")],
+                   metavar="Z1,Z2,...", help="also omega_z on xy slices at these heights "
+                   "above the bed [m] (3D runs), vorticity_xy_<stem>.png")
     s.set_defaults(func=cmd_vorticity)
 
     s = field_parser("render", "free surface and stem posture at phases of a cycle",

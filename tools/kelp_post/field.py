@@ -39,6 +39,7 @@ class FluidInfo:
     dp: float
     x_range: tuple      # fluid extent in x over the first frame [m]
     z_top: float        # highest fluid particle over all frames [m]
+    dimension: int      # 2 (x-z plane) or 3
 
 
 def fluid_info(run_dir):
@@ -56,11 +57,12 @@ def fluid_info(run_dir):
             x0 = np.asarray(pos[0][fluid, 0])
             z_top = max(float(np.asarray(pos[k][fluid, 2]).max()) for k in range(t.size))
             dp = float(f.attrs["dp"])
+            dim = int(f.attrs["dimension"])
     except KeyError as exc:
         raise PostError(f"{path}: not a kelp fluid.h5 ({exc})") from None
     except OSError as exc:
         raise PostError(f"cannot read HDF5 file {path}: {exc}") from None
-    return FluidInfo(t, dp, (float(x0.min()), float(x0.max())), z_top)
+    return FluidInfo(t, dp, (float(x0.min()), float(x0.max())), z_top, dim)
 
 
 def run_sample(kelp, run_dir, args, out_name):
@@ -135,6 +137,22 @@ def sensu(kelp, run_dir, stem, t0=None, t1=None):
     return Sensu(t, stem.nodes[idx], centres, u, u_stem, u_stem[:, -1, 0] >= 0)
 
 
+def vorticity_plane(kelp, run_dir, a, b, c, nu, nv, times, component):
+    """One `kelp sample --plane A B C NU NV --quantity vorticity` at `times`: the nodes
+    (NV, NU, 3), that vorticity component and the fluid fraction (F, NV, NU), the times."""
+    import h5py
+    point = ",".join
+    args = ["--plane", *(point(f"{v:.9g}" for v in p) for p in (a, b, c)), nu, nv,
+            "--quantity", "vorticity", "--times", ",".join(f"{v:.12g}" for v in times)]
+    out, keep = run_sample(kelp, run_dir, args, "plane.h5")
+    try:
+        with h5py.File(out, "r") as f:
+            return (f["sample/points"][:], f["sample/vorticity"][..., component],
+                    f["sample/fluid_fraction"][:], f["sample/time"][:])
+    finally:
+        keep.cleanup()
+
+
 @dataclass
 class VorticityPlane:
     time: float
@@ -158,25 +176,55 @@ def vorticity_planes(kelp, run_dir, stem, times, half_width=None, spacing=None):
     nv = int(min(401, max(11, round((z1 - z0) / ds) + 1)))
     frames = sorted({int(np.argmin(np.abs(info.times - t))) for t in times})
     tf = info.times[frames]
-    args = ["--plane", f"{x0:.9g},{base[1]:.9g},{z0:.9g}", f"{x1:.9g},{base[1]:.9g},{z0:.9g}",
-            f"{x0:.9g},{base[1]:.9g},{z1:.9g}", nu, nv, "--quantity", "vorticity",
-            "--times", ",".join(f"{v:.12g}" for v in tf)]
-    out, keep = run_sample(kelp, run_dir, args, "plane.h5")
-    import h5py
-    try:
-        with h5py.File(out, "r") as f:
-            pts = f["sample/points"][:]
-            w = f["sample/vorticity"][..., 1]
-            s = f["sample/fluid_fraction"][:]
-            ts = f["sample/time"][:]
-    finally:
-        keep.cleanup()
+    pts, w, s, ts = vorticity_plane(kelp, run_dir, (x0, base[1], z0), (x1, base[1], z0),
+                                    (x0, base[1], z1), nu, nv, tf, 1)
     planes = []
     for k, t in enumerate(ts):
         om = np.where(s[k] >= 0.5, w[k], np.nan)
         j = int(np.argmin(np.abs(stem.time - t)))
         planes.append(VorticityPlane(float(t), pts[0, :, 0], pts[:, 0, 2], om, stem.nodes[j]))
     return planes
+
+
+@dataclass
+class VorticitySlice:
+    time: float
+    height: float        # z of the slice [m]
+    x: np.ndarray        # (NU,) [m]
+    y: np.ndarray        # (NV,) [m]
+    omega_z: np.ndarray  # (NV, NU) [1/s], NaN outside the water
+    stem_xy: tuple       # the stem's centreline at that height (NaN above the tip) [m]
+
+
+def vorticity_slices(kelp, run_dir, stem, times, heights, half_width=None, spacing=None):
+    """omega_z on horizontal (xy) slices at `heights` above the bed, x and y within
+    half_width of the stem's base, at the fluid frames nearest `times` (3D runs only)."""
+    info = fluid_info(run_dir)
+    if info.dimension != 3:
+        raise PostError("xy slices (--heights) need a 3D run; this fluid.h5 is "
+                        f"{info.dimension}D (x-z plane)")
+    base = stem.nodes[0, 0]
+    hw = half_width or 1.2 * float(stem.attr("length"))
+    ds = spacing or 0.5 * info.dp
+    n = int(min(401, max(11, round(2 * hw / ds) + 1)))
+    frames = sorted({int(np.argmin(np.abs(info.times - t))) for t in times})
+    tf = info.times[frames]
+    slices = []
+    for z in heights:
+        x0, x1, y0, y1 = base[0] - hw, base[0] + hw, base[1] - hw, base[1] + hw
+        pts, w, s, ts = vorticity_plane(kelp, run_dir, (x0, y0, z), (x1, y0, z), (x0, y1, z),
+                                        n, n, tf, 2)
+        for k, t in enumerate(ts):
+            nodes = stem.nodes[int(np.argmin(np.abs(stem.time - t)))]
+            if nodes[0, 2] <= z <= nodes[-1, 2]:
+                xy = (float(np.interp(z, nodes[:, 2], nodes[:, 0])),
+                      float(np.interp(z, nodes[:, 2], nodes[:, 1])))
+            else:
+                xy = (np.nan, np.nan)
+            slices.append(VorticitySlice(float(t), float(z), pts[0, :, 0], pts[:, 0, 1],
+                                         np.where(s[k] >= 0.5, w[k], np.nan), xy))
+    slices.sort(key=lambda sl: (sl.time, sl.height))
+    return slices
 
 
 def two_postures(sn):

@@ -244,6 +244,39 @@ def plot_vorticity(planes, title=""):
     return fig
 
 
+def plot_vorticity_slices(slices, title=""):
+    """omega_z on xy slices: one row per time, one column per height, the stem's centreline
+    where it crosses the slice as a dot."""
+    import numpy as np
+    times = sorted({s.time for s in slices})
+    heights = sorted({s.height for s in slices})
+    finite = [np.abs(s.omega_z[np.isfinite(s.omega_z)]) for s in slices]
+    vmax = max((float(f.max()) for f in finite if f.size), default=1.0) or 1.0
+    fig, axes = figure(len(times), len(heights), size=(2.8 * len(heights) + 1.2,
+                                                       2.6 * len(times) + 0.5),
+                       sharex=True, sharey=True)
+    with matplotlib.rc_context(STYLE):
+        for s in slices:
+            ax = axes[times.index(s.time), heights.index(s.height)]
+            ax.grid(False)
+            m = ax.pcolormesh(s.x, s.y, s.omega_z, cmap="RdBu_r", vmin=-vmax, vmax=vmax,
+                              shading="nearest")
+            ax.plot(*s.stem_xy, "o", color="black", ms=4)
+            ax.set_xlim(s.x[0], s.x[-1])
+            ax.set_ylim(s.y[0], s.y[-1])
+            ax.set_aspect("equal", adjustable="box")
+            ax.set_title(f"t = {s.time:.4g} s, z = {s.height:.3g} m", loc="left")
+        for ax in axes[-1, :]:
+            ax.set_xlabel("x [m]")
+        for ax in axes[:, 0]:
+            ax.set_ylabel("y [m]")
+        cb = fig.colorbar(m, ax=axes, shrink=0.9)
+        cb.set_label("vorticity ω_z [1/s]")
+        if title:
+            fig.suptitle(title, x=0.02, ha="left", fontsize=9)
+    return fig
+
+
 def plot_render(r, title=""):
     """Free surface (water shaded) and stem posture at each phase, one panel per phase."""
     import numpy as np
