@@ -27,6 +27,7 @@ const char* const kSampleUsage =
     "  --points FILE  CSV with columns x_m,y_m,z_m (and time_s: each point at its own time)\n"
     "  --line         N points from the first to the second point, ends included\n"
     "  --plane        NU x NV nodes: corner, end of the first edge, end of the second edge\n"
+    "  --quantity     what to sample (default velocity,pressure); the fluid fraction always\n"
     "  --times        the frames nearest these times (within half a frame interval);\n"
     "                 --all: every frame; neither: the last frame\n"
     "  --out          the CSV (points, line) or .h5 (plane, with a .xmf beside it) to write;\n"
