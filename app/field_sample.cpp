@@ -23,11 +23,14 @@ const char* const kSampleUsage =
     "usage: kelp sample RUN_DIR (--points FILE | --line X0,Y0,Z0 X1,Y1,Z1 N |\n"
     "                            --plane X0,Y0,Z0 X1,Y1,Z1 X2,Y2,Z2 NU NV)\n"
     "                   [--quantity velocity,pressure,vorticity,elevation]\n"
-    "                   [--times T1,T2,... | --all] [--out FILE]\n"
+    "                   [--times T1,T2,... | --all] [--surface top|bottom] [--out FILE]\n"
     "  --points FILE  CSV with columns x_m,y_m,z_m (and time_s: each point at its own time)\n"
     "  --line         N points from the first to the second point, ends included\n"
     "  --plane        NU x NV nodes: corner, end of the first edge, end of the second edge\n"
     "  --quantity     what to sample (default velocity,pressure); the fluid fraction always\n"
+    "  --surface      elevation: the first S = 1/2 coming down from above the water (top,\n"
+    "                 default: holes under the surface such as a stem are ignored) or going\n"
+    "                 up from the bottom (bottom: DualSPHysics' GaugeSwl, spray ignored)\n"
     "  --times        the frames nearest these times (within half a frame interval);\n"
     "                 --all: every frame; neither: the last frame\n"
     "  --out          the CSV (points, line) or .h5 (plane, with a .xmf beside it) to write;\n"
@@ -211,7 +214,7 @@ std::array<double, 3> to_world(const sph::Vec<D>& v) {
 template <int D>
 Values sample_frame(const io::SphReader& reader, std::size_t frame,
                     const std::vector<std::array<double, 3>>& points,
-                    const std::vector<SampleQuantity>& quantities) {
+                    const std::vector<SampleQuantity>& quantities, sph::SurfaceScan scan) {
   const io::SphRunInfo& info = reader.info();
   const io::SphFrame f = reader.frame(frame);
   const Real mass = info.rho0 * std::pow(info.dp, D);
@@ -263,16 +266,16 @@ Values sample_frame(const io::SphReader& reader, std::size_t frame,
       out.vorticity[k] = {w[0], w[1], w[2]};
     }
     if (wants(SampleQuantity::Elevation))
-      out.elevation[k] = sampler.elevation(x);
+      out.elevation[k] = sampler.elevation(x, scan);
   }
   return out;
 }
 
 Values sample(const io::SphReader& reader, std::size_t frame,
-              const std::vector<std::array<double, 3>>& points,
-              const std::vector<SampleQuantity>& quantities) {
-  return reader.info().dimension == 2 ? sample_frame<2>(reader, frame, points, quantities)
-                                      : sample_frame<3>(reader, frame, points, quantities);
+              const std::vector<std::array<double, 3>>& points, const SampleRequest& r) {
+  const auto scan = r.surface_from_top ? sph::SurfaceScan::FromTop : sph::SurfaceScan::FromBottom;
+  return reader.info().dimension == 2 ? sample_frame<2>(reader, frame, points, r.quantities, scan)
+                                      : sample_frame<3>(reader, frame, points, r.quantities, scan);
 }
 
 std::vector<std::string> csv_columns(const std::vector<SampleQuantity>& quantities) {
@@ -382,6 +385,11 @@ SampleRequest parse_sample_args(const std::vector<std::string>& args) {
     } else if (arg == "--times") {
       for (const std::string& t : split(value(arg, "a list of times T1,T2,..."), ','))
         r.times.push_back(parse_number(t, "--times"));
+    } else if (arg == "--surface") {
+      const std::string v = value(arg, "top or bottom");
+      if (v != "top" && v != "bottom")
+        throw SampleError("--surface: unknown scan '" + v + "'; allowed: top, bottom");
+      r.surface_from_top = v == "top";
     } else if (arg == "--all") {
       r.all = true;
     } else if (arg == "--out") {
@@ -484,7 +492,7 @@ std::vector<std::string> run_sample(const SampleRequest& r, std::ostream& log) {
       }
     }
     for (std::size_t frame : chosen_frames(r, times)) {
-      const Values v = sample(reader, frame, xs, r.quantities);
+      const Values v = sample(reader, frame, xs, r);
       s.times.push_back(times[frame]);
       for (auto& f : fields) {
         if (f.name == "fluid_fraction")
@@ -512,7 +520,7 @@ std::vector<std::string> run_sample(const SampleRequest& r, std::ostream& log) {
     std::vector<std::array<double, 3>> sub;
     for (std::size_t k : which)
       sub.push_back(xs[k]);
-    const Values v = sample(reader, frame, sub, r.quantities);
+    const Values v = sample(reader, frame, sub, r);
     for (std::size_t m = 0; m < which.size(); ++m) {
       std::vector<double> row = {times[frame], static_cast<double>(which[m]), sub[m][0], sub[m][1],
                                  sub[m][2]};

@@ -27,7 +27,8 @@ struct SampleRequest {
   std::vector<SampleQuantity> quantities;
   std::vector<double> times;  // empty and !all: the last frame
   bool all = false;
-  std::string out;  // output file; empty: RUN_DIR/sample_<shape>.csv or .h5
+  bool surface_from_top = true;  // --surface top (default) | bottom: the elevation's scan
+  std::string out;               // output file; empty: RUN_DIR/sample_<shape>.csv or .h5
 };
 
 // A request that cannot be carried out as given (bad option, value, points file); the

@@ -141,18 +141,37 @@ Eigen::Vector3d FieldSampler<D>::vorticity(const Vec<D>& x) const {
 }
 
 template <int D>
-Real FieldSampler<D>::elevation(const Vec<D>& x_in) const {
+Real FieldSampler<D>::elevation(const Vec<D>& x_in, SurfaceScan scan) const {
   const Real step = kScanStepPerDp * dp_;
   const Real z_lo = domain().lo[D - 1];
   const Real z_hi = domain().hi[D - 1];
+  const Real tol = kBisectionTolerancePerDp * dp_;
   Vec<D> x = x_in;
   auto wet_at = [&](Real z) {
     x[D - 1] = z;
     return fluid_fraction(x) >= kSurfaceFraction;
   };
+  // S(lo) >= 1/2 > S(hi): the crossing between them.
+  auto bisect = [&](Real lo, Real hi) {
+    while (hi - lo > tol) {
+      const Real m = 0.5 * (lo + hi);
+      (wet_at(m) ? lo : hi) = m;
+    }
+    return 0.5 * (lo + hi);
+  };
+  const long n = static_cast<long>(std::ceil((z_hi - z_lo) / step));
+  if (scan == SurfaceScan::FromTop) {
+    Real z_dry = z_hi;
+    for (long k = 0; k <= n; ++k) {
+      const Real z = std::max(z_lo, z_hi - static_cast<Real>(k) * step);
+      if (wet_at(z))
+        return k == 0 ? z_hi : bisect(z, z_dry);
+      z_dry = z;
+    }
+    return kNaN;
+  }
   bool wet = false;
   Real z_wet = z_lo;
-  const long n = static_cast<long>(std::ceil((z_hi - z_lo) / step));
   for (long k = 0; k <= n; ++k) {
     const Real z = std::min(z_hi, z_lo + static_cast<Real>(k) * step);
     const bool above = wet_at(z);
@@ -161,14 +180,7 @@ Real FieldSampler<D>::elevation(const Vec<D>& x_in) const {
       z_wet = z;
       continue;
     }
-    // S(z_wet) >= 1/2 > S(z): bisect.
-    Real lo = z_wet, hi = z;
-    const Real tol = kBisectionTolerancePerDp * dp_;
-    while (hi - lo > tol) {
-      const Real m = 0.5 * (lo + hi);
-      (wet_at(m) ? lo : hi) = m;
-    }
-    return 0.5 * (lo + hi);
+    return bisect(z_wet, z);
   }
   return wet ? z_hi : kNaN;
 }

@@ -25,14 +25,20 @@ namespace kelp::sph {
 //                 (grad W_j = grad_x W(x - x_j)); exact for every linear field, at a free
 //                 surface too; NaN where that (D+1)^2 system is singular (too few particles).
 //   vorticity(x): curl of the velocity (3D); 2D (x-z plane): (0, du_x/dz - du_z/dx, 0).
-//   elevation(x): the free-surface height on the vertical through x's horizontal position:
-//                 from the bottom of the domain z rises in steps of dp/4 until S >= 1/2 (the
-//                 water column), then on until S < 1/2; that crossing is refined by bisection
-//                 to 1e-6 dp. Spray above the first surface is ignored (DualSPHysics'
-//                 GaugeSwl reads the same way). NaN when the line meets no fluid, the top of
-//                 the domain when the fluid reaches it.
+//   elevation(x): the free-surface height on the vertical through x's horizontal position,
+//                 where S crosses 1/2, found in steps of dp/4 and refined by bisection to
+//                 1e-6 dp. FromBottom: z rises from the bottom of the domain until S >= 1/2
+//                 (the water column), then on until S < 1/2: spray above the first surface is
+//                 ignored (DualSPHysics' GaugeSwl reads the same way), but a hole in the water
+//                 (a body whose particles are not bound, e.g. a stem) ends the column.
+//                 FromTop: z falls from the top of the domain to the first S >= 1/2: holes
+//                 below the surface are ignored, spray dense enough for S >= 1/2 is surface.
+//                 NaN when the line meets no fluid, the top of the domain when the fluid
+//                 reaches it.
 // Where no particle is within 2h (S = 0) velocity, pressure and the gradient are NaN.
 // Periodic axes of the domain use the nearest image.
+enum class SurfaceScan { FromBottom, FromTop };
+
 template <int D>
 class FieldSampler {
  public:
@@ -51,7 +57,7 @@ class FieldSampler {
   Real pressure(const Vec<D>& x) const;
   Matrix velocity_gradient(const Vec<D>& x) const;
   Eigen::Vector3d vorticity(const Vec<D>& x) const;
-  Real elevation(const Vec<D>& x) const;
+  Real elevation(const Vec<D>& x, SurfaceScan scan = SurfaceScan::FromBottom) const;
 
   std::size_t size() const { return pos_.size(); }
   const KernelFunction<D>& kernel() const { return kernel_; }

@@ -187,6 +187,26 @@ class SampleCli(unittest.TestCase):
         # falls with dp.
         self.assertLess(max(e[0] for e in sloped), 0.5)
 
+    def test_surface_over_a_submerged_hole(self):
+        # A body in the water whose particles fluid.h5 does not hold (a stem's envelope): a
+        # hole x in [0.17, 0.23], z in [0.05, 0.15] under the surface H.
+        dp = 0.01
+        pos = lattice(dp, (0, 0, 0), (L, 0, H), 2)
+        hole = (np.abs(pos[:, 0] - 0.2) < 0.03) & (pos[:, 2] > 0.05) & (pos[:, 2] < 0.15)
+        pos = pos[~hole]
+        d = self.run_dir("hole", 2, dp, pos, np.zeros_like(pos), RHO0 * G * (H - pos[:, 2]))
+        pts = np.array([[0.2, 0, 0], [0.1, 0, 0]])
+        top = self.sample(d, pts, "elevation")["surface_z_m"]
+        bottom = self.sample(d, pts, "elevation", "--surface", "bottom")["surface_z_m"]
+        # From the top: the surface, as beside the hole (the flat surface's band).
+        self.assertLess(np.abs(top - H).max(), 0.02 * dp)
+        # From the bottom (DualSPHysics' GaugeSwl): the column ends at the hole's floor.
+        self.assertLess(abs(bottom[0] - 0.05), 0.5 * dp)
+        self.assertLess(abs(bottom[1] - H), 0.02 * dp)
+        r = kelp("sample", d, "--line", "0,0,0", "1,0,0", 3, "--surface", "middle")
+        self.assertEqual(r.returncode, 1)
+        self.assertIn("--surface: unknown scan 'middle'; allowed: top, bottom", r.stderr)
+
     def test_plane_writes_hdf5_and_xdmf(self):
         dp = 0.01
         om = 0.8
