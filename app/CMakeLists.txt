@@ -8,6 +8,7 @@ add_library(kelp_app
   gauge_recorder.cpp
   fluid_run.cpp
   fluid_info.cpp
+  field_sample.cpp
 )
 kelp_module(kelp_app app)
 target_link_libraries(kelp_app PUBLIC kelp_multibody kelp_hydro kelp_casefile kelp_io kelp_sph kelp_coupling PRIVATE kelp_warnings)

@@ -1,14 +1,15 @@
 // kelp: the command-line program. `kelp run CASE.xml --out DIR [--set KEY=VALUE ...]` runs a
 // case (stems or an SPH fluid scene); `kelp check` validates one; `kelp info` prints a fluid
 // scene's figures before running it; `kelp waves` compares a flume run's gauges with the target
-// wave; `kelp sweep` runs a case over lists of --set values (tools/sweep.hpp); `kelp format`
-// prints the case-file format reference.
+// wave; `kelp sweep` runs a case over lists of --set values (tools/sweep.hpp); `kelp sample`
+// samples a fluid run's field; `kelp format` prints the case-file format reference.
 #include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "app/field_sample.hpp"
 #include "app/fluid_run.hpp"
 #include "app/stem_run.hpp"
 #include "casefile/parser.hpp"
@@ -36,6 +37,8 @@ const char* kUsage =
     "  kelp sweep CASE.xml --out DIR --vary KEY=V1,V2,... [--vary ...] [--zip] [--set ...]\n"
     "             [--threads N] [--repeat R] [--reference RUN_DIR_OR_CSV] [--metric NAME ...]\n"
     "                         every combination as a run, measured, in DIR/sweep.csv\n"
+    "  kelp sample RUN_DIR (--points FILE | --line A B N | --plane A B C NU NV) ...\n"
+    "                         sample a fluid run's field (kelp sample --help)\n"
     "  kelp format            print the case-file format reference (Markdown)\n"
     "  kelp --help | --version\n"
     "--set overrides any case value, e.g. --set stem.segments=40 --set fluid.dp=0.005\n"
@@ -128,6 +131,14 @@ int main(int argc, char** argv) {
   }
   if (argc >= 2 && std::string(argv[1]) == "sweep")
     return kelp::app::sweep_main(argc, argv);
+  if (argc >= 2 && std::string(argv[1]) == "sample") {
+    const std::vector<std::string> rest(argv + 2, argv + argc);
+    if (rest.size() == 1 && (rest[0] == "--help" || rest[0] == "-h")) {
+      std::cout << kelp::app::kSampleUsage;
+      return kExitOk;
+    }
+    return kelp::app::sample_command(rest, std::cout, std::cerr);
+  }
   if (!parse_args(argc, argv, args, error)) {
     std::cerr << "kelp: " << error << "\n" << kUsage;
     return kExitUsage;

@@ -24,3 +24,8 @@ set_tests_properties(tools.kelp_sweep PROPERTIES LABELS tools TIMEOUT 600
 add_executable(test_sweep_metrics test_sweep_metrics.cpp)
 target_link_libraries(test_sweep_metrics PRIVATE GTest::gtest_main kelp_sweep kelp_warnings)
 gtest_discover_tests(test_sweep_metrics PROPERTIES LABELS tools)
+# `kelp sample` against synthetic fluid.h5 files with known fields (test_sample_cli.py).
+add_test(NAME tools.kelp_sample COMMAND ${KELP_PYTHON} -m unittest -v test_sample_cli
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(tools.kelp_sample PROPERTIES LABELS tools TIMEOUT 300
+  ENVIRONMENT "KELP_BIN=$<TARGET_FILE:kelp>;PYTHONDONTWRITEBYTECODE=1")
