@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <sstream>
 #include <type_traits>
@@ -77,10 +78,19 @@ void error_handler(int, const char* module, const char* function, char* msg, voi
   *text = std::string(module) + "/" + function + ": " + msg;
 }
 
+// The name of an IDA return flag. IDAGetReturnFlagName returns a string allocated with
+// malloc that the caller frees.
+std::string flag_name(int flag) {
+  char* name = IDAGetReturnFlagName(flag);
+  std::string out = name != nullptr ? name : "IDA flag " + std::to_string(flag);
+  std::free(name);
+  return out;
+}
+
 void check(int flag, const char* call) {
   if (flag < 0) {
     throw std::runtime_error(std::string("SUNDIALS setup call ") + call + " failed with " +
-                             IDAGetReturnFlagName(flag));
+                             flag_name(flag));
   }
 }
 
@@ -418,7 +428,7 @@ void IdaIntegrator::advance_to(double t) {
     realtype h = 0.0;
     IDAGetCurrentStep(mem, &h);
     msg << "IDA failed at t = " << reached << " s while advancing from " << time_ << " s to " << t
-        << " s: " << IDAGetReturnFlagName(flag) << " (step size " << h << " s). ";
+        << " s: " << flag_name(flag) << " (step size " << h << " s). ";
     if (!impl_->last_message.empty()) {
       std::string said = impl_->last_message;
       while (!said.empty() && (said.back() == '.' || said.back() == ' '))
