@@ -916,6 +916,8 @@ sph::FluidSceneSpec build_fluid(const Node& n, const std::string& file) {
       const std::string periodic = str_at(*c, "periodic");
       f.periodic_x = periodic == "x" || periodic == "xy";
       f.periodic_y = periodic == "y" || periodic == "xy";
+      sph::outflow_from_word(str_at(*c, "outflow").c_str(), f.outflow);  // a schema word
+      f.max_removed_fraction = real_at(*c, "max_removed_fraction");
       f.domain_line = c->line;
     } else if (tag == "fluid_box") {
       sph::FluidBoxSpec b;

@@ -255,15 +255,30 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
   domain.parent = "fluid";
   domain.occurs = Occurs::RequiredOnce;
   domain.doc =
-      "The simulation box. Every particle must start inside it; a particle that leaves it on a "
-      "non-periodic axis stops the run with a diagnosis. Periodic axes wrap positions into "
-      "[lo, hi) and need a length that is a whole number of dp.";
+      "The simulation box. Every particle must start inside it. A fluid particle that leaves it "
+      "on a non-periodic axis stops the run with a diagnosis (outflow=\"stop\") or is removed "
+      "and counted (outflow=\"remove\"); a boundary particle that leaves it stops the run. "
+      "Periodic axes wrap positions into [lo, hi) and need a length that is a whole number of "
+      "dp.";
   domain.attrs = {
       required(vector3("lo", "m", false, "Lower corner.")),
       required(vector3("hi", "m", false, "Upper corner.")),
       with_default(word("periodic", {"none", "x", "y", "xy"}, "Periodic axes (y only in 3D)."),
                    "none"),
+      with_default(word("outflow",
+                        {sph::to_string(sph::Outflow::Stop), sph::to_string(sph::Outflow::Remove)},
+                        "A fluid particle outside the domain on a non-periodic axis. stop: the "
+                        "run stops with a diagnosis; remove: the particle leaves the simulation "
+                        "(as in DualSPHysics) and is counted: the run summary and fluid.h5's "
+                        "attributes report the removed particles and mass, fluid.h5 keeps its "
+                        "row with the state when it left (docs/OUTPUT.md)."),
+                   sph::to_string(o.outflow)),
+      with_default(real("max_removed_fraction", "", between(0.0, true, 1.0, false),
+                        "outflow=\"remove\": the run stops with a diagnosis once the removed "
+                        "mass exceeds this fraction of the initial fluid mass."),
+                   format_real(o.max_removed_fraction)),
   };
+  domain.rules = {RuleDef{K::OnlyWhenWord, "max_removed_fraction", "outflow", "remove", ""}};
   s.push_back(domain);
 
   ElementDef box;

@@ -486,6 +486,41 @@ void SphOutput::set_status(const std::string& status) {
   impl_->status_set = true;
 }
 
+void SphOutput::set_attribute(const std::string& name, double value) {
+  h5::ErrorSilencer silence;
+  if (impl_->closed)
+    throw OutputError("set_attribute on closed output '" + impl_->h5_path + "'");
+  write_scalar_attr<double>(impl_->file.get(), name.c_str(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                            value, "'" + impl_->h5_path + "'");
+  impl_->flush();
+}
+
+void SphOutput::write_removal_times(const std::vector<double>& removed_at) {
+  h5::ErrorSilencer silence;
+  Impl& m = *impl_;
+  if (m.closed)
+    throw OutputError("write_removal_times on closed output '" + m.h5_path + "'");
+  if (removed_at.size() != m.n())
+    throw OutputError("SphOutput: " + std::to_string(removed_at.size()) + " removal times for " +
+                      std::to_string(m.n()) + " particles");
+  const std::string w = m.where("/fluid/removed_at");
+  const htri_t exists = H5Lexists(m.group.get(), "removed_at", H5P_DEFAULT);
+  h5::check(exists, "checking " + w);
+  if (exists > 0)
+    h5::check(H5Ldelete(m.group.get(), "removed_at", H5P_DEFAULT), "replacing " + w);
+  write_static<double>(m.group.get(), "removed_at", {static_cast<hsize_t>(m.n())}, H5T_IEEE_F64LE,
+                       H5T_NATIVE_DOUBLE, removed_at.data(), w);
+  {
+    h5::Dataset ds(
+        h5::check_id(H5Dopen2(m.group.get(), "removed_at", H5P_DEFAULT), "opening " + w));
+    describe(ds.get(), "s",
+             "time each particle was removed from the fluid by outflow=\"remove\" (NaN: never); "
+             "from then on its rows hold its state when it left",
+             w);
+  }
+  m.flush();
+}
+
 void SphOutput::close() {
   h5::ErrorSilencer silence;
   impl_->finish("completed");

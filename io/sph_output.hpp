@@ -45,6 +45,11 @@ class SphOutput {
   // Writes the state at a failure into /diagnostic (attributes time, diagnosis) with its own
   // index DIR/fluid_diagnostic.xmf. The time series is left as it was.
   void write_diagnostic(double time, const SphFrame& frame, const std::string& diagnosis);
+  // A root attribute (a real in SI units), written or replaced now and flushed.
+  void set_attribute(const std::string& name, double value);
+  // /fluid/removed_at: per written particle, the time [s] it was removed from the fluid by
+  // outflow="remove" (NaN: never removed); written or replaced now.
+  void write_removal_times(const std::vector<double>& removed_at);
   // "completed" or "failed: <diagnosis>", as the root attribute 'status'.
   void set_status(const std::string& status);
   void close();  // idempotent

@@ -164,6 +164,18 @@ void check_state(const ParticleSet<D>& p, const Domain<D>& domain, const StepCon
   }
 }
 
+template <int D>
+void throw_outflow_limit(const ParticleSet<D>& p, std::size_t slot, const StepContext& ctx,
+                         const std::string& detail) {
+  Diagnosis d = make(p, slot, ctx, "removed fluid mass above the limit");
+  d.detail = detail;
+  throw SphError(d);
+}
+
+template void throw_outflow_limit<2>(const ParticleSet<2>&, std::size_t, const StepContext&,
+                                     const std::string&);
+template void throw_outflow_limit<3>(const ParticleSet<3>&, std::size_t, const StepContext&,
+                                     const std::string&);
 template void check_rates<2>(const ParticleSet<2>&, const Rates<2>&, const StepContext&);
 template void check_rates<3>(const ParticleSet<3>&, const Rates<3>&, const StepContext&);
 template void check_dt<2>(const ParticleSet<2>&, const Rates<2>&, const FluidModel<2>&,

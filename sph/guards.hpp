@@ -51,4 +51,10 @@ void check_dt(const ParticleSet<D>& p, const Rates<D>& r, const FluidModel<D>& m
 template <int D>
 void check_state(const ParticleSet<D>& p, const Domain<D>& domain, const StepContext& ctx);
 
+// Outflow::Remove past its limit: throws SphError "removed fluid mass above the limit" naming
+// the particle in `slot` (one that left in this step) with `detail`.
+template <int D>
+[[noreturn]] void throw_outflow_limit(const ParticleSet<D>& p, std::size_t slot,
+                                      const StepContext& ctx, const std::string& detail);
+
 }  // namespace kelp::sph

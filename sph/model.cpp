@@ -1,6 +1,7 @@
 // Option validation and the derived fluid model (h, c0, B, floors); enum names.
 #include "sph/model.hpp"
 
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -41,6 +42,19 @@ const char* to_string(ParticleKind k) {
   return "?";
 }
 
+const char* to_string(Outflow o) {
+  return o == Outflow::Stop ? "stop" : "remove";
+}
+bool outflow_from_word(const char* word, Outflow& out) {
+  for (Outflow o : {Outflow::Stop, Outflow::Remove}) {
+    if (std::strcmp(word, to_string(o)) == 0) {
+      out = o;
+      return true;
+    }
+  }
+  return false;
+}
+
 namespace {
 void require(bool ok, const char* option, Real value, const char* rule) {
   if (ok)
@@ -66,8 +80,10 @@ FluidModel<D> make_fluid_model(const FluidOptions<D>& opt) {
   require(opt.boundary == BoundaryMethod::Dbc || opt.boundary == BoundaryMethod::Mdbc, "boundary",
           static_cast<Real>(static_cast<int>(opt.boundary)), "must be Dbc or Mdbc");
   require(opt.reorder_every >= 1, "reorder_every", opt.reorder_every, "must be >= 1");
-  require(opt.neighbour_skin >= 0 && opt.neighbour_skin <= 1, "neighbour_skin",
-          opt.neighbour_skin, "must be in [0, 1] (fraction of the support radius 2h)");
+  require(opt.neighbour_skin >= 0 && opt.neighbour_skin <= 1, "neighbour_skin", opt.neighbour_skin,
+          "must be in [0, 1] (fraction of the support radius 2h)");
+  require(opt.max_removed_fraction > 0 && opt.max_removed_fraction <= 1, "max_removed_fraction",
+          opt.max_removed_fraction, "must be in (0, 1]");
   require(opt.dt_floor_fraction >= 0, "dt_floor_fraction", opt.dt_floor_fraction, "must be >= 0");
   Real c0 = 0;
   if (opt.c0) {

@@ -62,6 +62,10 @@ struct FluidOptions {
   // particle has moved more than half the skin since the last build. 0: rebuilt every
   // evaluation. The pairs summed are those within 2h either way.
   Real neighbour_skin = 0.1;
+  // Fluid leaving the domain on a non-periodic axis (sph/types.hpp Outflow). With Remove the
+  // run stops once the removed mass exceeds max_removed_fraction of the initial fluid mass.
+  Outflow outflow = Outflow::Stop;
+  Real max_removed_fraction = 0.01;  // [-]
 };
 
 // Tait equation of state p = B ((rho/rho0)^gamma - 1), B = c0^2 rho0 / gamma.

@@ -36,7 +36,8 @@ struct ParticleSet {
     ghost.push_back(Vec<D>::Zero());
   }
 
-  // Reorders every field: new slot k holds what old slot order[k] held.
+  // Reorders every field: new slot k holds what old slot order[k] held (slots not listed are
+  // dropped).
   void permute(const std::vector<std::size_t>& order);
 
   // Slot of the particle with a given id (linear search; diagnostics and tests only).
@@ -45,10 +46,11 @@ struct ParticleSet {
   std::size_t count(ParticleKind k) const;
 };
 
-// Applies `order` (new[k] = old[order[k]]) to one array.
+// Applies `order` (new[k] = old[order[k]]) to one array; an `order` shorter than the array
+// keeps only the slots it lists (removal).
 template <class T>
 void apply_permutation(std::vector<T>& a, const std::vector<std::size_t>& order) {
-  std::vector<T> out(a.size());
+  std::vector<T> out(order.size());
   for (std::size_t k = 0; k < order.size(); ++k)
     out[k] = a[order[k]];
   a.swap(out);

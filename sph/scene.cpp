@@ -534,6 +534,8 @@ Scene<D> Builder<D>::build() {
   opt.boundary = spec_.boundary;
   opt.deterministic = spec_.deterministic;
   opt.neighbour_skin = spec_.neighbour_skin;
+  opt.outflow = spec_.outflow;
+  opt.max_removed_fraction = spec_.max_removed_fraction;
 
   const Vec<D> zero = Vec<D>::Zero();
   const bool periodic[3] = {scene_.domain.periodic[0], D == 3 && scene_.domain.periodic[D - 2],

@@ -140,6 +140,8 @@ struct FluidSceneSpec {
   // Domain.
   Eigen::Vector3d domain_lo = Eigen::Vector3d::Zero(), domain_hi = Eigen::Vector3d::Zero();
   bool periodic_x = false, periodic_y = false;
+  Outflow outflow = Outflow::Stop;     // FluidOptions::outflow
+  double max_removed_fraction = 0.01;  // FluidOptions::max_removed_fraction
   int domain_line = 0;
   // Parts, in file order within each kind.
   std::vector<FluidBoxSpec> fluid_boxes;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "sph/mdbc.hpp"
@@ -17,6 +18,10 @@ Simulation<D>::Simulation(ParticleSet<D> particles, const FluidOptions<D>& optio
       grid_(domain, 2.0 * model_.h, 2) {
   vel_prev_ = p_.vel;
   rho_prev_ = p_.rho;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (is_fluid(p_.kind[i]))
+      initial_fluid_mass_ += p_.mass[i];
+  }
   reorder();
 }
 
@@ -200,6 +205,52 @@ void Simulation<D>::verlet_step(Real dt) {
   wrap_periodic();
 }
 
+// Outflow::Remove: fluid particles (finite state) outside the domain on a non-periodic axis are
+// taken out of every array, keeping the order of the others; the neighbour list notices the
+// new size and is rebuilt. Past the removed-mass limit the run stops with a diagnosis.
+template <int D>
+void Simulation<D>::remove_outflow(const StepContext& ctx, Real t_new) {
+  const Domain<D>& dom = grid_.domain();
+  auto outside = [&](std::size_t i) {
+    if (!is_fluid(p_.kind[i]) || !p_.pos[i].allFinite() || !p_.vel[i].allFinite() ||
+        !std::isfinite(p_.rho[i]))
+      return false;
+    for (int k = 0; k < D; ++k) {
+      if (!dom.periodic[k] && (p_.pos[i][k] < dom.lo[k] || p_.pos[i][k] > dom.hi[k]))
+        return true;
+    }
+    return false;
+  };
+  std::vector<std::size_t> keep;
+  keep.reserve(p_.size());
+  std::size_t first_out = p_.size();
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (!outside(i)) {
+      keep.push_back(i);
+      continue;
+    }
+    if (first_out == p_.size())
+      first_out = i;
+    removed_.push_back({p_.id[i], t_new, p_.pos[i], p_.vel[i], p_.rho[i], p_.mass[i]});
+    removed_mass_ += p_.mass[i];
+  }
+  if (keep.size() == p_.size())
+    return;
+  const Real limit = model_.opt.max_removed_fraction * initial_fluid_mass_;
+  if (removed_mass_ > limit) {
+    std::ostringstream s;
+    s.precision(6);
+    s << removed_.size() << " fluid particles removed, mass " << removed_mass_ << " = "
+      << 100.0 * removed_mass_ / initial_fluid_mass_ << " % of the initial fluid mass "
+      << initial_fluid_mass_
+      << ", above the limit max_removed_fraction = " << model_.opt.max_removed_fraction;
+    throw_outflow_limit(p_, first_out, ctx, s.str());
+  }
+  p_.permute(keep);
+  apply_permutation(vel_prev_, keep);
+  apply_permutation(rho_prev_, keep);
+}
+
 // One time step: reorder by cell, rates at t^n, dt from the CFL condition, advance, guards.
 template <int D>
 void Simulation<D>::step(Real dt_cap) {
@@ -217,6 +268,8 @@ void Simulation<D>::step(Real dt_cap) {
   }
   for (auto& modifier : modifiers_)
     modifier->after_step(time_ + dt, dt, p_);
+  if (model_.opt.outflow == Outflow::Remove)
+    remove_outflow(ctx, time_ + dt);
   check_state(p_, grid_.domain(), ctx);
   time_ += dt;
   ++steps_;

@@ -49,6 +49,17 @@ class StepModifier {
   virtual void after_step(Real t_new, Real dt, ParticleSet<D>& p) = 0;
 };
 
+// A fluid particle taken out of the simulation by Outflow::Remove: its state when it left.
+template <int D>
+struct RemovedParticle {
+  std::int64_t id = -1;
+  Real time = 0;  // [s] end of the step in which it left
+  Vec<D> pos = Vec<D>::Zero();
+  Vec<D> vel = Vec<D>::Zero();
+  Real rho = 0;
+  Real mass = 0;
+};
+
 template <int D>
 class Simulation {
  public:
@@ -80,6 +91,11 @@ class Simulation {
   // EOS pressure of every slot.
   std::vector<Real> pressures() const;
   Real total_mass() const;
+  // Outflow::Remove: the fluid particles removed so far (in the order they left), their mass,
+  // and the fluid mass at the start that the limit max_removed_fraction refers to.
+  const std::vector<RemovedParticle<D>>& removed() const { return removed_; }
+  Real removed_mass() const { return removed_mass_; }
+  Real initial_fluid_mass() const { return initial_fluid_mass_; }
 
  private:
   void reorder();
@@ -88,6 +104,7 @@ class Simulation {
   void wrap_periodic();
   void clamp_boundary_density(std::size_t i);
   bool keeps_mdbc_density(std::size_t i) const;
+  void remove_outflow(const StepContext& ctx, Real t_new);
   void symplectic_step(Real dt);
   void verlet_step(Real dt);
 
@@ -107,6 +124,9 @@ class Simulation {
   Real time_ = 0;
   long steps_ = 0;
   long interactions_ = 0;
+  std::vector<RemovedParticle<D>> removed_;
+  Real removed_mass_ = 0;
+  Real initial_fluid_mass_ = 0;
 };
 
 }  // namespace kelp::sph

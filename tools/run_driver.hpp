@@ -38,6 +38,11 @@ struct RunSummary {
   int frames = 0;
   bool static_converged = false;
   std::vector<StemSummary> stems;
+  // Fluid with outflow="remove": particles removed, their mass and its fraction of the initial
+  // fluid mass.
+  std::size_t removed_particles = 0;
+  double removed_mass = 0.0;      // [kg] (2D: kg/m)
+  double removed_fraction = 0.0;  // [-]
 };
 
 struct RunOptions {

@@ -149,7 +149,33 @@ struct FrameMaker {
       f.density[r] = p.rho[i];
       f.pressure[r] = press[i];
     }
+    // outflow="remove": a removed particle keeps its row with its state when it left.
+    for (const sph::RemovedParticle<D>& q : sim.removed()) {
+      const long row = index_of_id[static_cast<std::size_t>(q.id)];
+      if (row < 0)
+        continue;
+      const auto r = static_cast<std::size_t>(row);
+      const Eigen::Vector3d x = sph::to_world<D>(q.pos);
+      const Eigen::Vector3d v = sph::to_world<D>(q.vel);
+      for (int k = 0; k < 3; ++k) {
+        f.position[3 * r + static_cast<std::size_t>(k)] = x[k];
+        f.velocity[3 * r + static_cast<std::size_t>(k)] = v[k];
+      }
+      f.density[r] = q.rho;
+      f.pressure[r] = sim.model().eos.pressure(q.rho);
+    }
     return f;
+  }
+
+  // Per written row: when the particle was removed (NaN: never).
+  std::vector<double> removal_times(const sph::Simulation<D>& sim) const {
+    std::vector<double> t(ids.size(), std::numeric_limits<double>::quiet_NaN());
+    for (const sph::RemovedParticle<D>& q : sim.removed()) {
+      const long row = index_of_id[static_cast<std::size_t>(q.id)];
+      if (row >= 0)
+        t[static_cast<std::size_t>(row)] = q.time;
+    }
+    return t;
   }
 };
 
@@ -468,6 +494,7 @@ RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) 
                           {"viscosity", sph::to_string(model.opt.viscosity)},
                           {"turbulence", sph::to_string(model.opt.turbulence)},
                           {"diffusion", sph::to_string(model.opt.diffusion)},
+                          {"outflow", sph::to_string(model.opt.outflow)},
                           {"case_file", spec.file}};
   io::SphOutput output(options.output_dir, spec.name, info);
   std::unique_ptr<sph::GaugeRecorder<D>> gauges;
@@ -554,8 +581,22 @@ RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) 
   }
 
   RunSummary summary;
+  const bool removes = model.opt.outflow == sph::Outflow::Remove;
+  auto count_removed = [&] {
+    summary.removed_particles = sim.removed().size();
+    summary.removed_mass = sim.removed_mass();
+    summary.removed_fraction =
+        sim.initial_fluid_mass() > 0 ? sim.removed_mass() / sim.initial_fluid_mass() : 0.0;
+    if (!removes)
+      return;
+    output.set_attribute("max_removed_fraction", model.opt.max_removed_fraction);
+    output.set_attribute("removed_particles", static_cast<double>(summary.removed_particles));
+    output.set_attribute("removed_mass", summary.removed_mass);
+    output.set_attribute("removed_mass_fraction", summary.removed_fraction);
+  };
   auto snapshot = [&] {
     output.write_frame(sim.time(), frames.frame(sim));
+    count_removed();
     write_stems(sim.time());
     ++summary.frames;
   };
@@ -587,6 +628,9 @@ RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) 
     throw io::OutputError(e.what());
   }
 
+  count_removed();
+  if (removes)
+    output.write_removal_times(frames.removal_times(sim));
   write_paddle();
   summary.end_time = sim.time();
   output.set_status(summary.status == RunStatus::Completed ? "completed"
@@ -614,6 +658,13 @@ RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) 
       *log << "kelp: FAILED: " << summary.diagnosis << "\n"
            << "kelp: " << summary.frames << " complete snapshot(s) up to the failure are kept; "
            << "the state at the failure is in /diagnostic (fluid_diagnostic.xmf)\n";
+    }
+    if (removes) {
+      *log << std::setprecision(4) << "kelp: outflow: " << summary.removed_particles
+           << " fluid particles left the domain and were removed, mass " << summary.removed_mass
+           << (D == 2 ? " kg/m" : " kg") << " = " << 100.0 * summary.removed_fraction
+           << " % of the initial fluid mass (limit " << 100.0 * model.opt.max_removed_fraction
+           << " %)\n";
     }
     for (std::size_t k = 0; k < stems.size(); ++k) {
       print_stem_summary(*log, summary.stems[k]);

@@ -2,9 +2,11 @@
 // invalid options each throw a diagnosis that names what, where, when and the dt criterion.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "cases.hpp"
 
@@ -66,6 +68,70 @@ TEST(SphGuards, ParticleLeavingTheDomainIsDiagnosed) {
     ASSERT_EQ(d.position.size(), 2u);
     EXPECT_GT(d.position[1], sim.domain().hi[1]);
     EXPECT_NE(d.dt_limit.find("criterion"), std::string::npos);
+  }
+}
+
+// Outflow::Remove: the particle lifted out of the top is removed (its state when it left kept),
+// the others stay, the total mass drops by exactly its mass.
+TEST(SphGuards, OutflowRemoveTakesTheParticleOutAndCountsIt) {
+  FluidOptions<2> opt;
+  opt.outflow = Outflow::Remove;
+  opt.max_removed_fraction = 1.0;
+  auto sim = test::still_tank(0.02, 0.2, 0.1, opt);
+  auto& p = sim.mutable_particles();
+  const std::size_t n = p.size();
+  const std::size_t i = some_fluid_slot(p);
+  const auto id = p.id[i];
+  const Real mass = p.mass[i];
+  const Real total = sim.total_mass();
+  const Real fluid_mass = sim.initial_fluid_mass();
+  p.pos[i] = Vec<2>(0.1, 0.198);
+  p.vel[i] = Vec<2>(0, 5.0);
+  for (int k = 0; k < 50 && sim.removed().empty(); ++k)
+    sim.step();
+  ASSERT_EQ(sim.removed().size(), 1u);
+  const RemovedParticle<2>& q = sim.removed().front();
+  EXPECT_EQ(q.id, id);
+  EXPECT_EQ(q.mass, mass);
+  EXPECT_GT(q.pos[1], sim.domain().hi[1]);
+  EXPECT_GT(q.vel[1], 0);
+  EXPECT_EQ(q.time, sim.time());
+  EXPECT_EQ(sim.particles().size(), n - 1);
+  EXPECT_EQ(sim.particles().slot_of(id), n - 1);  // no slot holds it
+  EXPECT_EQ(sim.removed_mass(), mass);
+  EXPECT_NEAR(sim.total_mass(), total - mass, 1e-12 * total);
+  EXPECT_EQ(sim.initial_fluid_mass(), fluid_mass);
+  for (int k = 0; k < 5; ++k)
+    sim.step();  // the smaller set steps on
+  EXPECT_EQ(sim.removed().size(), 1u);
+}
+
+// Past max_removed_fraction of the initial fluid mass the run stops with a diagnosis.
+TEST(SphGuards, OutflowRemoveStopsPastItsLimit) {
+  FluidOptions<2> opt;
+  opt.outflow = Outflow::Remove;
+  auto probe = test::still_tank(0.02, 0.2, 0.1, opt);
+  const std::size_t fluid = probe.particles().count(ParticleKind::Fluid);
+  opt.max_removed_fraction = 1.5 / static_cast<Real>(fluid);  // one particle passes, two do not
+  auto sim = test::still_tank(0.02, 0.2, 0.1, opt);
+  auto& p = sim.mutable_particles();
+  std::vector<std::int64_t> lifted;
+  for (std::size_t i = 0, k = 0; i < p.size() && k < 2; ++i) {
+    if (!is_fluid(p.kind[i]) || p.pos[i][1] < 0.05)
+      continue;
+    p.pos[i] = Vec<2>(0.06 + 0.04 * static_cast<Real>(k++), 0.198);
+    p.vel[i] = Vec<2>(0, 5.0);
+    lifted.push_back(p.id[i]);
+  }
+  try {
+    for (int k = 0; k < 50; ++k)
+      sim.step();
+    FAIL() << "no throw";
+  } catch (const SphError& e) {
+    std::printf("%s\n", e.what());
+    EXPECT_EQ(e.diagnosis().what, "removed fluid mass above the limit");
+    EXPECT_NE(std::find(lifted.begin(), lifted.end(), e.diagnosis().particle_id), lifted.end());
+    EXPECT_NE(std::string(e.what()).find("2 fluid particles removed"), std::string::npos);
   }
 }
 
