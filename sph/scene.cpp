@@ -755,6 +755,44 @@ Eigen::Vector3d to_world(const Vec<D>& x) {
   }
 }
 
+double estimate_particles(const FluidSceneSpec& spec) {
+  constexpr double kPi = 3.14159265358979323846;
+  const int d = spec.dimension;
+  const double dp = spec.dp;
+  // Lattice points along [lo, hi] on axis k (x, y, z; y only in 3D).
+  auto count = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int k) {
+    return std::max(0.0, (hi[k] - lo[k]) / dp);
+  };
+  // Points of [lo, hi] grown by `pad` layers on both sides of the non-periodic horizontal
+  // axes and under the bottom (tank walls).
+  auto box = [&](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double pad) {
+    double n = (count(lo, hi, 0) + (spec.periodic_x ? 0 : 2 * pad)) * (count(lo, hi, 2) + pad);
+    if (d == 3)
+      n *= count(lo, hi, 1) + (spec.periodic_y ? 0 : 2 * pad);
+    return n;
+  };
+  double n = 0;
+  for (const FluidBoxSpec& b : spec.fluid_boxes)
+    n += box(b.lo, b.hi, 0);
+  for (const BoundaryBoxSpec& b : spec.boundary_boxes)
+    n += box(b.lo, b.hi, 0);
+  for (const TankSpec& t : spec.tanks)
+    n += box(t.lo, t.hi, t.layers) - box(t.lo, t.hi, 0);
+  for (const BoundaryCylinderSpec& c : spec.cylinders) {
+    const double disc = kPi * c.radius * c.radius / (dp * dp);
+    n += d == 3 ? disc * c.length.value_or(0.0) / dp : disc;
+  }
+  if (spec.wavemaker) {  // across the inner section of the tank it stands in
+    for (const TankSpec& t : spec.tanks) {
+      if (t.lo.x() <= spec.wavemaker->x && spec.wavemaker->x <= t.hi.x()) {
+        n += spec.wavemaker->layers * count(t.lo, t.hi, 2) * (d == 3 ? count(t.lo, t.hi, 1) : 1);
+        break;
+      }
+    }
+  }
+  return n;
+}
+
 template <int D>
 Scene<D> build_scene(const FluidSceneSpec& spec) {
   if (spec.dimension != D)

@@ -197,6 +197,11 @@ Vec<D> to_solver(const Eigen::Vector3d& x);
 template <int D>
 Eigen::Vector3d to_world(const Vec<D>& x);
 
+// About how many particles the scene's parts make, from their sizes alone (lattice volumes /
+// dp^dimension: fluid boxes, boundary boxes, tank walls, cylinders, the paddle), without
+// building anything; a real number so that a tiny dp cannot overflow it (it may be inf).
+double estimate_particles(const FluidSceneSpec& spec);
+
 // Builds the scene: particles of every part on the global lattice (fluid boxes, tanks,
 // boundary boxes, cylinders), hydrostatic initial density of hydrostatic fluid boxes and of the
 // boundary particles within 2h of them, the automatic h_swl, the domain and the gauges.

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <iomanip>
@@ -56,12 +58,12 @@ sph::Scene<D> build(const casefile::CaseSpec& spec) {
   }
 }
 
-// Peak resident memory of this process [bytes] (Linux VmHWM; 0 when unknown).
-double peak_memory_bytes() {
-  std::ifstream in("/proc/self/status");
+// A "KEY: N kB" line of a Linux /proc file, in bytes (0 when unknown).
+double proc_bytes(const char* file, const std::string& key) {
+  std::ifstream in(file);
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("VmHWM:", 0) == 0) {
-      std::istringstream s(line.substr(6));
+    if (line.rfind(key + ":", 0) == 0) {
+      std::istringstream s(line.substr(key.size() + 1));
       double kib = 0;
       s >> kib;
       return kib * 1024.0;
@@ -70,16 +72,72 @@ double peak_memory_bytes() {
   return 0;
 }
 
+// Peak resident memory of this process [bytes] (Linux VmHWM; 0 when unknown).
+double peak_memory_bytes() {
+  return proc_bytes("/proc/self/status", "VmHWM");
+}
+
 // Rough memory of a run [bytes]: the particle arrays, the rates and scratch of the interaction
 // pass, the integrator's copies, the cell grid and the neighbour list (pairs within 2h stored
 // once, 4 bytes each, with a skin). Calibrated against VmHWM of runs (docs/SPH.md).
 template <int D>
-double memory_estimate_bytes(std::size_t n, double h, double dp) {
+double memory_estimate_bytes(double n, double h, double dp) {
   constexpr double kPi = 3.14159265358979323846;
   const double r = 2.0 * h / dp;  // search radius in dp
   const double neighbours = D == 2 ? kPi * r * r : 4.0 / 3.0 * kPi * r * r * r;
   const double per_particle = (D == 2 ? 450.0 : 560.0) + 0.5 * neighbours * 4.0 * 1.5;
-  return static_cast<double>(n) * per_particle;
+  return n * per_particle;
+}
+
+// Most particles a fluid scene may have whatever the memory (10^9 particles need about 0.5 TB).
+constexpr double kMaxParticles = 1e9;
+constexpr double kGiB = 1024.0 * kMiB;
+
+// Memory the system can still give without swapping (/proc/meminfo MemAvailable) [bytes];
+// 0 when unknown.
+double available_memory_bytes() {
+  return proc_bytes("/proc/meminfo", "MemAvailable");
+}
+
+// Refuses, before anything is allocated, a scene whose particle estimate (the parts' lattice
+// volumes / dp^D, coupled stems included) exceeds kMaxParticles or whose memory estimate exceeds
+// the memory available: a CaseError naming <fluid> dp and the dp that would fit.
+template <int D>
+void check_scene_size(const casefile::CaseSpec& spec) {
+  constexpr double kPi = 3.14159265358979323846;
+  const sph::FluidSceneSpec& fs = *spec.fluid;
+  const double dp = fs.dp;
+  double n = sph::estimate_particles(fs);
+  for (const casefile::StemCaseSpec& stem : spec.stems) {
+    const double d =
+        std::max(stem.rod.section.diameter, stem.coupling.envelope ? *stem.coupling.envelope : 0.0);
+    n += kPi * d * d / 4.0 * stem.rod.length / (dp * dp * dp);
+  }
+  const double h = fs.coefh * std::sqrt(static_cast<double>(D)) * dp;
+  const double bytes = memory_estimate_bytes<D>(n, h, dp);
+  const double available = available_memory_bytes();
+  const bool too_many = !(n <= kMaxParticles);
+  const bool too_big = available > 0 && !(bytes <= available);
+  if (!too_many && !too_big)
+    return;
+  // Particles and bytes scale as dp^-D.
+  const double excess =
+      std::max(too_many ? n / kMaxParticles : 0.0, too_big ? bytes / available : 0.0);
+  auto shown = [](double v) {  // three digits
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", v);
+    return casefile::format_real(std::strtod(text, nullptr));
+  };
+  std::ostringstream m;
+  m << fs.file << ":" << fs.line << ": <fluid>: attribute 'dp' = '" << casefile::format_real(dp)
+    << "' m gives about " << shown(n) << " particles (the parts' lattice volumes / dp^" << D
+    << ") and about " << shown(bytes / kGiB) << " GiB of memory, more than ";
+  if (too_many)
+    m << "the limit of " << shown(kMaxParticles) << " particles" << (too_big ? " and " : "");
+  if (too_big)
+    m << "the memory available (MemAvailable " << shown(available / kGiB) << " GiB)";
+  m << "; allowed: dp >= " << shown(dp * std::pow(excess, 1.0 / D) * 1.01) << " m for this scene";
+  throw casefile::CaseError(m.str());
 }
 
 std::string seconds_text(double s) {
@@ -444,6 +502,7 @@ RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) 
   std::ostream* log = options.progress;
   const sph::FluidSceneSpec& fs = *spec.fluid;
 
+  check_scene_size<D>(spec);
   sph::Scene<D> scene = build<D>(spec);
   std::vector<std::unique_ptr<CoupledStem>> stems = couple_stems(spec, scene);
   std::unique_ptr<sph::Simulation<D>> sim_ptr;
@@ -739,6 +798,7 @@ void print_scene_extras(const casefile::CaseSpec& spec, const sph::Scene<D>& sce
 template <int D>
 void fluid_info(const casefile::CaseSpec& spec, std::ostream& out) {
   const sph::FluidSceneSpec& fs = *spec.fluid;
+  check_scene_size<D>(spec);
   sph::Scene<D> scene = build<D>(spec);
   std::vector<std::unique_ptr<CoupledStem>> stems = couple_stems(spec, scene);
   sph::FluidModel<D> model = [&] {
@@ -797,7 +857,7 @@ void fluid_info(const casefile::CaseSpec& spec, std::ostream& out) {
   out << "\n    -> dt ~ " << dt << " s (" << limit << "), about " << std::setprecision(3) << steps
       << " steps to end_time " << spec.run.end_time << " s"
       << " (moving water shortens dt: c_max grows with the density, and the viscous term adds)\n";
-  const double mem = memory_estimate_bytes<D>(n, model.h, model.opt.dp);
+  const double mem = memory_estimate_bytes<D>(static_cast<double>(n), model.h, model.opt.dp);
   const double interval = fs.output.interval ? *fs.output.interval : spec.run.output_interval;
   const std::size_t written = fs.output.boundary_particles ? n : nf;
   const double frame_bytes = static_cast<double>(written) * 8.0 * 4.0;  // 8 float32 per particle

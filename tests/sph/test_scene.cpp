@@ -4,6 +4,7 @@
 // errors that name the element and line (outside the domain, overlaps, features finer than dp).
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -55,6 +56,27 @@ FluidSceneSpec tank2d() {
   tank.line = 7;
   s.tanks.push_back(tank);
   return s;
+}
+
+// The estimate made before anything is allocated (kelp refuses a scene by it) against the
+// particles the builder makes, for the shipped fluid scenes and the bench: within 5 % below
+// and 10 % above (the estimate counts whole lattice volumes; carving and rounding remove some).
+TEST(Scene, ParticleEstimateMatchesTheBuiltScenes) {
+  const std::vector<std::string> cases = {
+      "xmlcases/still_tank2d.xml",    "xmlcases/dambreak2d.xml",      "xmlcases/lobovsky2d.xml",
+      "xmlcases/flume2d_regular.xml", "xmlcases/flume3d_regular.xml", "bench/dambreak3d.xml"};
+  for (const std::string& c : cases) {
+    const kelp::casefile::CaseSpec spec =
+        kelp::casefile::parse_case_file(std::string(KELP_SOURCE_DIR) + "/" + c);
+    const double estimate = estimate_particles(*spec.fluid);
+    const double built = static_cast<double>(spec.fluid->dimension == 2
+                                                 ? build_scene<2>(*spec.fluid).particles.size()
+                                                 : build_scene<3>(*spec.fluid).particles.size());
+    std::printf("[ measured ] %s: estimate %.0f, built %.0f particles\n", c.c_str(), estimate,
+                built);
+    EXPECT_GE(estimate, 0.95 * built) << c;
+    EXPECT_LE(estimate, 1.1 * built) << c;
+  }
 }
 
 TEST(Scene, DamBreak3dXmlEqualsTheProgrammaticBenchBuild) {
