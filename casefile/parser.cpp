@@ -8,10 +8,11 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -22,6 +23,7 @@
 #include <tinyxml2.h>
 
 #include "casefile/schema.hpp"
+#include "hydro/input_file.hpp"
 
 namespace kelp::casefile {
 
@@ -101,6 +103,9 @@ std::string parse_real_token(const std::string& token, double& out) {
     return "is not a number";
   if (!std::isfinite(v))
     return "is not a finite number";
+  if (v != 0.0 && std::abs(v) < std::numeric_limits<double>::min())
+    return "is a denormal number (0 < |value| < " +
+           format_real(std::numeric_limits<double>::min()) + ", below the smallest normal double)";
   out = v;
   return "";
 }
@@ -160,7 +165,7 @@ std::string parse_value(const AttrDef& def, const std::string& raw, Value& out) 
         const std::string problem = parse_real_token(tokens[static_cast<std::size_t>(i)], c);
         if (!problem.empty()) {
           return "has component " + std::to_string(i + 1) + " '" +
-                 tokens[static_cast<std::size_t>(i)] + "' that " + problem;
+                 clip(tokens[static_cast<std::size_t>(i)]) + "' that " + problem;
         }
         v[i] = c;
       }
@@ -210,11 +215,11 @@ int element_line(const XMLElement* e) {
 }
 
 std::string element_tag(const XMLElement* e) {
-  std::string tag = "<" + std::string(e->Name());
+  std::string tag = "<" + clip(e->Name());
   const char* name = e->Attribute("name");
   const ElementDef* def = find_element_anywhere(e->Name());
   if (name != nullptr && def != nullptr && def->find_attr("name") != nullptr) {
-    tag += " name=\"" + std::string(name) + "\"";
+    tag += " name=\"" + clip(name) + "\"";
   }
   return tag + ">";
 }
@@ -259,7 +264,7 @@ class Validator {
 
   // "attribute 'segments' = '0' (from --set stem.segments=0)"
   std::string attr_quote(const Node& n, const std::string& attr) const {
-    std::string q = "attribute '" + attr + "' = '" + n.raw.at(attr) + "'";
+    std::string q = "attribute '" + attr + "' = '" + clip(n.raw.at(attr)) + "'";
     const auto it = prov_.attr_set.find({n.xml, attr});
     if (it != prov_.attr_set.end())
       q += " (from --set " + it->second + ")";
@@ -279,7 +284,7 @@ class Validator {
       if (def.find_attr(a->Name()) != nullptr)
         continue;
       const std::string guess = closest_name(a->Name(), attr_names(def));
-      std::string msg = "unknown attribute '" + std::string(a->Name()) + "'";
+      std::string msg = "unknown attribute '" + clip(a->Name()) + "'";
       if (!guess.empty())
         msg += "; did you mean '" + guess + "'?";
       msg += " (allowed: " + join(attr_names(def)) + ")";
@@ -380,7 +385,7 @@ class Validator {
                                     const std::string& parent_label) const {
     const std::string cname = ce->Name();
     const std::vector<std::string> allowed = child_names(def);
-    std::string msg = "unknown element " + angle(cname);
+    std::string msg = "unknown element " + angle(clip(cname));
     const std::string guess = closest_name(cname, allowed);
     const ElementDef* elsewhere = find_element_anywhere(cname);
     if (elsewhere != nullptr && elsewhere->parent != def.name) {
@@ -452,8 +457,8 @@ class Validator {
           const AttrDef* db = n.def->find_attr(r.b);
           if (n.given(r.a) && n.given(r.b)) {
             fail(n.line, label,
-                 "attributes '" + r.a + "' = '" + n.raw.at(r.a) + "' and '" + r.b + "' = '" +
-                     n.raw.at(r.b) + "' are both given; allowed: " + rule_text(*n.def, r));
+                 "attributes '" + r.a + "' = '" + clip(n.raw.at(r.a)) + "' and '" + r.b + "' = '" +
+                     clip(n.raw.at(r.b)) + "' are both given; allowed: " + rule_text(*n.def, r));
           }
           if (!n.given(r.a) && !n.given(r.b)) {
             fail(n.line, label,
@@ -512,8 +517,8 @@ class Validator {
         case RuleDef::Kind::AtMostOneOf:
           if (n.given(r.a) && n.given(r.b)) {
             fail(n.line, label,
-                 "attributes '" + r.a + "' = '" + n.raw.at(r.a) + "' and '" + r.b + "' = '" +
-                     n.raw.at(r.b) + "' are both given; allowed: " + rule_text(*n.def, r));
+                 "attributes '" + r.a + "' = '" + clip(n.raw.at(r.a)) + "' and '" + r.b + "' = '" +
+                     clip(n.raw.at(r.b)) + "' are both given; allowed: " + rule_text(*n.def, r));
           }
           break;
         case RuleDef::Kind::PerpendicularToParent: {
@@ -524,7 +529,7 @@ class Validator {
           if (std::abs(u.dot(v)) > 1e-9) {
             fail(n.line, label,
                  attr_quote(n, r.a) + " is not perpendicular to the " + angle(n.def->parent) +
-                     " '" + r.b + "' = '" + n.parent->raw.at(r.b) + "' (line " +
+                     " '" + r.b + "' = '" + clip(n.parent->raw.at(r.b)) + "' (line " +
                      std::to_string(n.parent->line) + "); allowed: " + rule_text(*n.def, r));
           }
           break;
@@ -561,7 +566,7 @@ struct KeySegment {
 
 [[noreturn]] void override_fail(const std::string& file, const std::string& set,
                                 const std::string& msg) {
-  throw CaseError(file + ": --set " + set + ": " + msg);
+  throw CaseError(file + ": --set " + clip(set) + ": " + msg);
 }
 
 std::vector<std::string> stem_like_names(const XMLElement* parent, const std::string& tag) {
@@ -581,12 +586,12 @@ void apply_override(XMLDocument& doc, const std::string& file, const std::string
       "stem[NAME].line_load.q=0.004";
   const std::size_t eq = set.find('=');
   if (eq == std::string::npos) {
-    throw CaseError(file + ": --set '" + set + "': malformed override (no '='); " + usage);
+    throw CaseError(file + ": --set '" + clip(set) + "': malformed override (no '='); " + usage);
   }
   const std::string key = trim(set.substr(0, eq));
   const std::string value = set.substr(eq + 1);
   if (key.empty()) {
-    throw CaseError(file + ": --set '" + set + "': malformed override (empty key); " + usage);
+    throw CaseError(file + ": --set '" + clip(set) + "': malformed override (empty key); " + usage);
   }
 
   // Split the key into segments: elem[.elem[SEL]...].attr
@@ -600,7 +605,7 @@ void apply_override(XMLDocument& doc, const std::string& file, const std::string
     const std::size_t lb = part.find('[');
     if (lb != std::string::npos) {
       if (part.back() != ']' || part.find(']') != part.size() - 1) {
-        override_fail(file, set, "malformed key segment '" + part + "'; " + usage);
+        override_fail(file, set, "malformed key segment '" + clip(part) + "'; " + usage);
       }
       seg.has_selector = true;
       seg.selector = part.substr(lb + 1, part.size() - lb - 2);
@@ -617,7 +622,7 @@ void apply_override(XMLDocument& doc, const std::string& file, const std::string
     start = dot + 1;
   }
   if (segs.size() < 2) {
-    override_fail(file, set, "key '" + key + "' needs ELEMENT.ATTRIBUTE; " + usage);
+    override_fail(file, set, "key '" + clip(key) + "' needs ELEMENT.ATTRIBUTE; " + usage);
   }
 
   XMLElement* elem = doc.RootElement();
@@ -630,7 +635,7 @@ void apply_override(XMLDocument& doc, const std::string& file, const std::string
     const ElementDef* cdef = find_child(*def, seg.name);
     if (cdef == nullptr) {
       const std::vector<std::string> allowed = child_names(*def);
-      std::string msg = "unknown element " + angle(seg.name) + " in " + angle(def->name);
+      std::string msg = "unknown element " + angle(clip(seg.name)) + " in " + angle(def->name);
       const std::string guess = closest_name(seg.name, allowed);
       if (!guess.empty())
         msg += "; did you mean " + angle(guess) + "?";
@@ -651,7 +656,7 @@ void apply_override(XMLDocument& doc, const std::string& file, const std::string
           }
         }
         if (target == nullptr) {
-          std::string msg = "no " + angle(cdef->name) + " named '" + seg.selector + "'";
+          std::string msg = "no " + angle(cdef->name) + " named '" + clip(seg.selector) + "'";
           const std::string guess = closest_name(seg.selector, names);
           if (!guess.empty())
             msg += "; did you mean '" + guess + "'?";
@@ -685,9 +690,9 @@ void apply_override(XMLDocument& doc, const std::string& file, const std::string
 
   const KeySegment& last = segs.back();
   if (last.has_selector)
-    override_fail(file, set, "an attribute takes no selector: '" + key + "'");
+    override_fail(file, set, "an attribute takes no selector: '" + clip(key) + "'");
   if (def->find_attr(last.name) == nullptr) {
-    std::string msg = "unknown attribute '" + last.name + "' of " + angle(def->name);
+    std::string msg = "unknown attribute '" + clip(last.name) + "' of " + angle(def->name);
     if (find_child(*def, last.name) != nullptr) {
       msg += "; " + angle(last.name) + " is an element, give one of its attributes (" + key +
              ".ATTRIBUTE)";
@@ -835,7 +840,7 @@ HydrodynamicsSpec build_hydrodynamics(const Node& n, const std::string& file) {
 std::string node_label(const Node& n) {
   std::string label = "<" + n.def->name;
   if (n.given("name"))
-    label += " name=\"" + std::get<std::string>(n.values.at("name")) + "\"";
+    label += " name=\"" + clip(std::get<std::string>(n.values.at("name"))) + "\"";
   label += ">";
   if (n.parent != nullptr && n.parent->parent != nullptr)
     label += " in <" + n.parent->def->name + ">";
@@ -855,7 +860,7 @@ void check_plane(const Node& n, const std::string& file) {
       const XMLAttribute* xa = n.xml->FindAttribute(a.name.c_str());
       const int line = xa != nullptr && xa->GetLineNum() > 0 ? xa->GetLineNum() : n.line;
       spec_fail(file, line, node_label(n),
-                "attribute '" + a.name + "' = '" + n.raw.at(a.name) +
+                "attribute '" + a.name + "' = '" + clip(n.raw.at(a.name)) +
                     "' has y = " + format_real(v.y()) +
                     "; a 2D fluid scene (dimension=\"2\") lies in the x-z plane; allowed: "
                     "\"x 0 z\"");
@@ -1061,11 +1066,139 @@ void check_stem_coupling(const Node& root, const std::string& file) {
         const XMLAttribute* xa = k->xml->FindAttribute("envelope");
         const int line = xa != nullptr && xa->GetLineNum() > 0 ? xa->GetLineNum() : k->line;
         spec_fail(file, line, node_label(*k),
-                  "attribute 'envelope' = '" + k->raw.at("envelope") +
+                  "attribute 'envelope' = '" + clip(k->raw.at("envelope")) +
                       "' m is smaller than the stem's diameter " + format_real(diameter) +
                       " m; allowed: envelope >= diameter (the envelope encloses the stem)");
       }
     }
+  }
+}
+
+// Most output frames a run may write (end_time / interval): a tiny interval would write one
+// frame per step and never get on.
+constexpr double kMaxOutputFrames = 1e6;
+
+void check_frame_count(const std::string& file, int line, const std::string& label,
+                       const std::string& attr, const std::string& raw, double interval,
+                       double end_time) {
+  const double frames = end_time / interval;
+  if (frames <= kMaxOutputFrames)
+    return;
+  char shown[32];  // three digits are enough to see how far off it is
+  std::snprintf(shown, sizeof shown, "%.3g", frames);
+  spec_fail(file, line, label,
+            "attribute '" + attr + "' = '" + clip(raw) + "' s gives " +
+                format_real(std::strtod(shown, nullptr)) +
+                " output frames over end_time = " + format_real(end_time) +
+                " s, more than the limit of " + format_real(kMaxOutputFrames) +
+                "; allowed: " + attr + " >= end_time / " + format_real(kMaxOutputFrames) + " = " +
+                format_real(end_time / kMaxOutputFrames) + " s");
+}
+
+// A stem's derived figures (segment length, section, mass, stiffness, inertia) must stay within
+// [kDerivedMin, kDerivedMax] in SI units: beyond them the integrator's products (mass times
+// acceleration, stiffness times angle) overflow or underflow (length="1e308" overflows the
+// mass, diameter="1e-200" underflows the second moment to 0, a singular system).
+constexpr double kDerivedMin = 1e-200;
+constexpr double kDerivedMax = 1e200;
+
+void check_stem_figures(const Node& n, const StemCaseSpec& s, const std::string& file) {
+  const mb::RodSpec& r = s.rod;
+  constexpr double kPi = 3.14159265358979323846;
+  const double l = r.length / r.segments;
+  const double d = r.section.diameter;
+  const double area = kPi * d * d / 4.0;
+  const double second_moment = kPi * d * d * d * d / 64.0;
+  const double mass = r.density * area * l;
+  const double bending = r.youngs_modulus * second_moment / l;
+  const double torsion = r.shear_modulus * 2.0 * second_moment / l;
+  const double inertia = mass * (d * d / 16.0 + l * l / 12.0);
+  const std::string g = n.given("shear_modulus") ? "shear_modulus" : "poisson_ratio";
+  struct Figure {
+    const char* what;
+    const char* unit;
+    double value;
+    std::vector<std::string> from;
+  };
+  const std::vector<Figure> figures = {
+      {"segment length length/segments", "m", l, {"length", "segments"}},
+      {"section area", "m^2", area, {"diameter"}},
+      {"section second moment", "m^4", second_moment, {"diameter"}},
+      {"segment mass", "kg", mass, {"density", "diameter", "length", "segments"}},
+      {"bending stiffness E I / l",
+       "N m",
+       bending,
+       {"youngs_modulus", "diameter", "length", "segments"}},
+      {"torsion stiffness G J / l", "N m", torsion, {g, "diameter", "length", "segments"}},
+      {"segment moment of inertia",
+       "kg m^2",
+       inertia,
+       {"density", "diameter", "length", "segments"}},
+  };
+  for (const Figure& f : figures) {
+    if (f.value >= kDerivedMin && f.value <= kDerivedMax)
+      continue;
+    // Blame the most extreme of the attributes it comes from (the largest |log10|).
+    std::string worst = f.from.front();
+    double worst_size = -1.0;
+    for (const std::string& a : f.from) {
+      const Value& v = n.values.at(a);
+      const double x = std::holds_alternative<long>(v) ? static_cast<double>(std::get<long>(v))
+                                                       : std::get<double>(v);
+      const double size = x != 0.0 ? std::abs(std::log10(std::abs(x))) : 0.0;
+      if (size > worst_size) {
+        worst = a;
+        worst_size = size;
+      }
+    }
+    const XMLAttribute* xa = n.xml->FindAttribute(worst.c_str());
+    const int line = xa != nullptr && xa->GetLineNum() > 0 ? xa->GetLineNum() : n.line;
+    spec_fail(file, line, node_label(n),
+              "attribute '" + worst + "' = '" + clip(n.raw.at(worst)) + "' gives a " + f.what +
+                  " of " + format_real(f.value) + " " + f.unit + ", outside [" +
+                  format_real(kDerivedMin) + ", " + format_real(kDerivedMax) +
+                  "]; allowed: values whose segment length, section, mass, stiffness and "
+                  "inertia lie in [" +
+                  format_real(kDerivedMin) + ", " + format_real(kDerivedMax) + "] (SI units)");
+  }
+}
+
+// A coupled stem, with its envelope, must lie inside the fluid's <domain> on every
+// non-periodic axis: its particles would leave the domain at step 0.
+void check_stem_in_domain(const Node& stem, const StemCaseSpec& s, const Node& domain,
+                          const std::string& file) {
+  const Eigen::Vector3d lo = vec_at(domain, "lo");
+  const Eigen::Vector3d hi = vec_at(domain, "hi");
+  const std::string periodic = str_at(domain, "periodic");
+  const bool wraps[3] = {periodic == "x" || periodic == "xy", periodic == "y" || periodic == "xy",
+                         false};
+  const Eigen::Vector3d base = s.rod.base;
+  const Eigen::Vector3d tip = base + s.rod.length * s.rod.direction;
+  const double radius =
+      0.5 * std::max(s.rod.section.diameter, s.coupling.envelope ? *s.coupling.envelope : 0.0);
+  const char* axis = "xyz";
+  for (int k = 0; k < 3; ++k) {
+    if (wraps[k])
+      continue;
+    const double reach =
+        radius * std::sqrt(std::max(0.0, 1.0 - s.rod.direction[k] * s.rod.direction[k]));
+    const bool base_out = base[k] - reach < lo[k] || base[k] + reach > hi[k];
+    const bool tip_out = tip[k] - reach < lo[k] || tip[k] + reach > hi[k];
+    if (!base_out && !tip_out)
+      continue;
+    const std::string attr = base_out ? "base" : "length";
+    const XMLAttribute* xa = stem.xml->FindAttribute(attr.c_str());
+    const int line = xa != nullptr && xa->GetLineNum() > 0 ? xa->GetLineNum() : stem.line;
+    const double at = base_out ? base[k] : tip[k];
+    spec_fail(file, line, node_label(stem),
+              "attribute '" + attr + "' = '" + clip(stem.raw.at(attr)) +
+                  "' puts the coupled stem's " + (base_out ? "base" : "tip") + " at " + axis[k] +
+                  " = " + format_real(at) + " m (envelope radius " + format_real(radius) +
+                  " m), outside the fluid <domain> "
+                  "(line " +
+                  std::to_string(domain.line) + ") " + axis[k] + " from " + format_real(lo[k]) +
+                  " to " + format_real(hi[k]) +
+                  " m; allowed: a stem whose base, tip and envelope lie inside the domain");
   }
 }
 
@@ -1098,10 +1231,33 @@ CaseSpec build_case(const Node& root, const std::string& file) {
       spec.run_line = c->line;
     } else if (tag == "stem") {
       spec.stems.push_back(build_stem(*c));
+      check_stem_figures(*c, spec.stems.back(), file);
     } else if (tag == "hydrodynamics") {
       spec.hydrodynamics = build_hydrodynamics(*c, file);
     } else if (tag == "fluid") {
       spec.fluid = build_fluid(*c, file);
+    }
+  }
+  for (const auto& c : root.children) {
+    if (c->def->name == "run") {
+      check_frame_count(file, c->line, "<run>", "output_interval", c->raw.at("output_interval"),
+                        spec.run.output_interval, spec.run.end_time);
+    }
+    if (c->def->name != "fluid")
+      continue;
+    const Node* domain = nullptr;
+    for (const auto& f : c->children) {
+      if (f->def->name == "domain")
+        domain = f.get();
+      if (f->def->name == "output" && f->given("interval")) {
+        check_frame_count(file, f->line, "<output> in <fluid>", "interval", f->raw.at("interval"),
+                          *spec.fluid->output.interval, spec.run.end_time);
+      }
+    }
+    std::size_t k = 0;
+    for (const auto& st : root.children) {
+      if (st->def->name == "stem" && domain != nullptr && k < spec.stems.size())
+        check_stem_in_domain(*st, spec.stems[k++], *domain, file);
     }
   }
   if (spec.fluid) {
@@ -1122,6 +1278,191 @@ CaseSpec build_case(const Node& root, const std::string& file) {
   return spec;
 }
 
+// --- the raw text: what tinyxml2 does not report, or reports as a bare code ---------------
+
+// Line numbers of byte offsets.
+class LineIndex {
+ public:
+  explicit LineIndex(const std::string& text) {
+    for (std::size_t i = text.find('\n'); i != std::string::npos; i = text.find('\n', i + 1))
+      newlines_.push_back(i);
+  }
+  int line_of(std::size_t pos) const {
+    return 1 + static_cast<int>(std::lower_bound(newlines_.begin(), newlines_.end(), pos) -
+                                newlines_.begin());
+  }
+
+ private:
+  std::vector<std::size_t> newlines_;
+};
+
+struct RawAttr {
+  std::string name;
+  std::size_t at = 0;              // offset of the name
+  std::size_t begin = 0, end = 0;  // the value, between the quotes
+};
+struct RawTag {
+  std::string name;
+  std::size_t at = 0;
+  std::vector<RawAttr> attrs;
+};
+
+// The start tags of the text with their attributes, by a lenient scan in one pass (comments,
+// CDATA, declarations and end tags skipped; a malformed tag ends at its first bad character).
+std::vector<RawTag> scan_tags(const std::string& x) {
+  std::vector<RawTag> tags;
+  const std::size_t n = x.size();
+  auto skip_to = [&](std::size_t from, const char* end) {
+    const std::size_t at = x.find(end, from);
+    return at == std::string::npos ? n : at + std::strlen(end);
+  };
+  auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
+  std::size_t i = 0;
+  while ((i = x.find('<', i)) != std::string::npos) {
+    if (x.compare(i, 4, "<!--") == 0) {
+      i = skip_to(i + 4, "-->");
+    } else if (x.compare(i, 9, "<![CDATA[") == 0) {
+      i = skip_to(i + 9, "]]>");
+    } else if (x.compare(i, 2, "<?") == 0) {
+      i = skip_to(i + 2, "?>");
+    } else if (x.compare(i, 2, "<!") == 0 || x.compare(i, 2, "</") == 0) {
+      i = skip_to(i + 2, ">");
+    } else {
+      RawTag tag;
+      tag.at = i++;
+      while (i < n && !space(x[i]) && x[i] != '>' && x[i] != '/' && x[i] != '<')
+        tag.name += x[i++];
+      while (i < n) {
+        while (i < n && space(x[i]))
+          ++i;
+        if (i >= n || x[i] == '>' || x[i] == '/' || x[i] == '<')
+          break;
+        RawAttr a;
+        a.at = i;
+        while (i < n && !space(x[i]) && x[i] != '=' && x[i] != '>' && x[i] != '/' && x[i] != '<')
+          a.name += x[i++];
+        while (i < n && space(x[i]))
+          ++i;
+        if (i >= n || x[i] != '=')
+          break;
+        ++i;
+        while (i < n && space(x[i]))
+          ++i;
+        if (i >= n || (x[i] != '"' && x[i] != '\''))
+          break;
+        const std::size_t close = x.find(x[i], i + 1);
+        if (close == std::string::npos)
+          break;
+        a.begin = i + 1;
+        a.end = close;
+        i = close + 1;
+        tag.attrs.push_back(a);
+      }
+      tags.push_back(std::move(tag));
+    }
+  }
+  return tags;
+}
+
+// "attribute 'segments' in <stem>" for the value holding byte `pos`, "" when none does.
+std::string attribute_at(const std::vector<RawTag>& tags, std::size_t pos) {
+  for (const RawTag& t : tags) {
+    for (const RawAttr& a : t.attrs) {
+      if (a.begin <= pos && pos < a.end)
+        return "attribute '" + clip(a.name) + "' of <" + clip(t.name) + ">: ";
+    }
+  }
+  return "";
+}
+
+// Refuses text that is not UTF-8 (UTF-16/32 byte-order marks), NUL bytes and character
+// references to NUL (&#0;, &#x0;), which tinyxml2 would decode into a value cut short there
+// (segments="4&#0;0" would read as 4).
+void check_raw_text(const std::string& xml, const std::string& file) {
+  const auto starts = [&](const char* mark, std::size_t len) {
+    return xml.size() >= len && xml.compare(0, len, mark, len) == 0;
+  };
+  const char* encoding = starts("\xFF\xFE\0\0", 4) || starts("\0\0\xFE\xFF", 4) ? "UTF-32"
+                         : starts("\xFF\xFE", 2) || starts("\xFE\xFF", 2)       ? "UTF-16"
+                                                                                : nullptr;
+  if (encoding != nullptr) {
+    throw CaseError(file + ": the file is " + encoding +
+                    " encoded (its byte-order mark says so); allowed: UTF-8 (or ASCII) text, "
+                    "e.g. iconv -f " +
+                    encoding + " -t UTF-8");
+  }
+  const LineIndex lines(xml);
+  const std::size_t nul = xml.find('\0');
+  if (nul != std::string::npos) {
+    throw CaseError(file + ":" + std::to_string(lines.line_of(nul)) + ": " +
+                    attribute_at(scan_tags(xml), nul) + "a NUL byte (character 0) at byte " +
+                    std::to_string(nul) +
+                    "; allowed: UTF-8 text without NUL bytes (a file with NUL bytes is "
+                    "binary, or UTF-16 without a byte-order mark)");
+  }
+  for (std::size_t i = xml.find("&#"); i != std::string::npos; i = xml.find("&#", i + 2)) {
+    std::size_t k = i + 2;
+    const bool hex = k < xml.size() && (xml[k] == 'x' || xml[k] == 'X');
+    if (hex)
+      ++k;
+    const std::size_t digits = k;
+    while (k < xml.size() && xml[k] == '0')
+      ++k;
+    if (k > digits && k < xml.size() && xml[k] == ';') {
+      throw CaseError(file + ":" + std::to_string(lines.line_of(i)) + ": " +
+                      attribute_at(scan_tags(xml), i) + "character reference '" +
+                      xml.substr(i, k + 1 - i) +
+                      "' to the NUL character (a value would be cut short there); allowed: "
+                      "references to characters 1 to 0x10FFFF");
+    }
+  }
+}
+
+// What a tinyxml2 error code means for the user; an attribute given twice is named.
+std::string explain_xml_error(const XMLDocument& doc, const std::string& xml, int& line) {
+  switch (doc.ErrorID()) {
+    case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE: {
+      const LineIndex lines(xml);
+      for (const RawTag& t : scan_tags(xml)) {
+        for (std::size_t a = 0; a < t.attrs.size(); ++a) {
+          for (std::size_t b = 0; b < a; ++b) {
+            if (t.attrs[a].name == t.attrs[b].name) {
+              line = lines.line_of(t.attrs[a].at);
+              return "attribute '" + clip(t.attrs[a].name) + "' is given twice in <" +
+                     clip(t.name) + "> (first at line " +
+                     std::to_string(lines.line_of(t.attrs[b].at)) +
+                     "); allowed: each attribute at most once per element";
+            }
+          }
+        }
+      }
+      return "malformed attribute (a value without quotes, a missing '=', or an attribute "
+             "given twice); allowed: name=\"value\", each attribute at most once per element";
+    }
+    case tinyxml2::XML_ERROR_PARSING_ELEMENT:
+      return "malformed element (a tag not closed by '>', or a name with characters not "
+             "allowed)";
+    case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT:
+      return "an end tag that does not match the element open there (or an element never "
+             "closed)";
+    case tinyxml2::XML_ERROR_PARSING_TEXT:
+      return "malformed text (a '<' or '&' that starts no tag or reference; write &lt; or "
+             "&amp;)";
+    case tinyxml2::XML_ERROR_PARSING_COMMENT:
+      return "a comment '<!--' not closed by '-->'";
+    case tinyxml2::XML_ERROR_PARSING_DECLARATION:
+      return "a malformed declaration '<?...?>'";
+    case tinyxml2::XML_ERROR_PARSING_CDATA:
+      return "a CDATA section '<![CDATA[' not closed by ']]>'";
+    case tinyxml2::XML_ERROR_PARSING_UNKNOWN:
+      return "a malformed '<!...>' construct";
+    case tinyxml2::XML_ERROR_EMPTY_DOCUMENT:
+      return "no element in the file";
+    default:
+      return "malformed XML";
+  }
+}
+
 }  // namespace
 
 CaseSpec parse_case_string(const std::string& xml, const std::string& display_name,
@@ -1131,11 +1472,13 @@ CaseSpec parse_case_string(const std::string& xml, const std::string& display_na
     throw CaseError(display_name + ": empty case file; expected a <" + root_element().name +
                     "> root element");
   }
+  check_raw_text(xml, display_name);
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    const int line = doc.ErrorLineNum();
+    int line = doc.ErrorLineNum();
+    const std::string what = explain_xml_error(doc, xml, line);
     throw CaseError(display_name + ": XML syntax error" +
-                    (line > 0 ? " at line " + std::to_string(line) : std::string()) + ": " +
-                    doc.ErrorStr());
+                    (line > 0 ? " at line " + std::to_string(line) : std::string()) + ": " + what +
+                    " (tinyxml2: " + doc.ErrorIDToName(doc.ErrorID()) + ")");
   }
   XMLElement* root = doc.RootElement();
   if (root == nullptr) {
@@ -1143,12 +1486,12 @@ CaseSpec parse_case_string(const std::string& xml, const std::string& display_na
   }
   if (root->Name() != root_element().name) {
     throw CaseError(display_name + ":" + std::to_string(root->GetLineNum()) +
-                    ": root element is <" + root->Name() + ">; allowed: <" + root_element().name +
-                    ">");
+                    ": root element is <" + clip(root->Name()) + ">; allowed: <" +
+                    root_element().name + ">");
   }
   if (const XMLElement* second = root->NextSiblingElement()) {
     throw CaseError(display_name + ":" + std::to_string(second->GetLineNum()) +
-                    ": second top-level element <" + second->Name() +
+                    ": second top-level element <" + clip(second->Name()) +
                     "> after the root; allowed: a single <" + root_element().name +
                     "> root element");
   }
@@ -1163,19 +1506,11 @@ CaseSpec parse_case_string(const std::string& xml, const std::string& display_na
 }
 
 CaseSpec parse_case_file(const std::string& path, const std::vector<std::string>& overrides) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) {
-    throw CaseError(path + ": cannot read case file: is a directory");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw CaseError(path + ": cannot open case file: " + std::strerror(errno));
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad())
-    throw CaseError(path + ": cannot read case file");
-  return parse_case_string(text.str(), path, overrides);
+  std::string text;
+  const std::string problem = hydro::read_regular_file(path, kMaxCaseFileBytes, "case file", text);
+  if (!problem.empty())
+    throw CaseError(path + ": " + problem);
+  return parse_case_string(text, path, overrides);
 }
 
 }  // namespace kelp::casefile

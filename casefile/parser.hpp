@@ -4,6 +4,7 @@
 // and what is allowed.
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -16,6 +17,9 @@ class CaseError : public std::runtime_error {
  public:
   using runtime_error::runtime_error;
 };
+
+// Largest case file read; the file must be a regular file (not a FIFO or a device).
+constexpr std::size_t kMaxCaseFileBytes = std::size_t{16} << 20;  // 16 MiB
 
 // Parses the case file at `path`. `overrides` are "KEY=VALUE" strings from --set, e.g.
 // "solver.rtol=1e-9", "stem[s1].segments=40", "stem.line_load.q=0.004".

@@ -218,7 +218,12 @@ std::string format_reference_markdown() {
       << "```\n\n"
       << "Nested elements are shown with their parent, e.g. `<line_load> in <stem "
          "name=\"s1\">`. XML syntax errors are reported as `FILE: XML syntax error at line N: "
-         "...` with the XML parser's own description.\n";
+         "...` with what is wrong (e.g. an attribute given twice, with both lines) and the XML "
+         "parser's error name. A case file is UTF-8 (or ASCII) text, a regular file of at most "
+      << (kMaxCaseFileBytes >> 20)
+      << " MiB, without NUL bytes or references to the NUL character (`&#0;`). Names and "
+         "values quoted in a message are cut to their first "
+      << kMaxQuotedChars << " characters.\n";
   return out.str();
 }
 

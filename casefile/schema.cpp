@@ -1049,10 +1049,15 @@ int edit_distance(const std::string& a_in, const std::string& b_in) {
 
 std::string closest_name(const std::string& wrong, const std::vector<std::string>& candidates) {
   std::string best;
+  if (wrong.size() > kMaxSuggestLength)
+    return best;
   int best_d = 1 << 30;
   for (const std::string& c : candidates) {
     const int n = static_cast<int>(c.size());
     const int threshold = n <= 3 ? 1 : (n <= 6 ? 2 : 3);
+    // The distance is at least the difference of the lengths.
+    if (std::abs(static_cast<int>(wrong.size()) - n) > threshold || c.size() > kMaxSuggestLength)
+      continue;
     const int d = edit_distance(wrong, c);
     if (d <= threshold && d < n && d < best_d) {
       best = c;
@@ -1060,6 +1065,12 @@ std::string closest_name(const std::string& wrong, const std::vector<std::string
     }
   }
   return best;
+}
+
+std::string clip(const std::string& text) {
+  if (text.size() <= kMaxQuotedChars)
+    return text;
+  return text.substr(0, kMaxQuotedChars) + "... (" + std::to_string(text.size()) + " bytes)";
 }
 
 std::string format_real(double value) {

@@ -3,6 +3,7 @@
 // the error messages quote it and the format reference (docs/FORMAT.md) is rendered from it.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -106,9 +107,17 @@ std::string rule_text(const ElementDef& owner, const RuleDef& rule);
 std::string occurs_text(Occurs occurs);
 
 // Spelling helpers for "did you mean": case-insensitive optimal-string-alignment distance,
-// and the closest candidate within a length-dependent threshold ("" when none is close).
+// and the closest candidate within a length-dependent threshold ("" when none is close). The
+// search costs O(length^2) per candidate only for words of at most kMaxSuggestLength
+// characters whose length is within the threshold of the candidate's; longer words get none.
+constexpr std::size_t kMaxSuggestLength = 64;
 int edit_distance(const std::string& a, const std::string& b);
 std::string closest_name(const std::string& wrong, const std::vector<std::string>& candidates);
+
+// Text quoted from the case into a message, cut to its first kMaxQuotedChars characters:
+// "abc...xyz... (52428800 bytes)"; shorter text unchanged.
+constexpr std::size_t kMaxQuotedChars = 60;
+std::string clip(const std::string& text);
 
 // Shortest decimal text that reads back to exactly `value` ("1e-08" -> "1e-08", 0.25 -> "0.25").
 std::string format_real(double value);

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hydro/input_file.hpp"
+
 namespace kelp::hydro {
 
 namespace {
@@ -112,12 +114,11 @@ bool parse_number(const std::string& s, double& v) {
 
 MeasuredRecord MeasuredRecord::from_file(const std::string& path, double depth,
                                          const Eigen::Vector3d& direction) {
-  std::ifstream in(path);
-  if (!in)
-    throw std::runtime_error(path + ": velocity record: cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return from_text(text.str(), path, depth, direction);
+  std::string text;
+  const std::string problem = read_regular_file(path, kMaxRecordBytes, "the file", text);
+  if (!problem.empty())
+    throw std::runtime_error(path + ": velocity record: " + problem);
+  return from_text(text, path, depth, direction);
 }
 
 MeasuredRecord MeasuredRecord::from_text(const std::string& text, const std::string& file,

@@ -3,6 +3,7 @@
 // kelp's world frame: gravity along -z, the bed at z = 0, the still water level at z = depth().
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -90,6 +91,8 @@ class UniformCurrent : public FlowField {
 // `direction`. The free surface is flat at z = depth.
 class MeasuredRecord : public FlowField {
  public:
+  // Largest record file read (a regular file only; hydro/input_file.hpp).
+  static constexpr std::size_t kMaxRecordBytes = std::size_t{256} << 20;  // 256 MiB
   // Throws std::runtime_error "FILE:LINE:COLUMN: what is wrong" on a malformed record.
   static MeasuredRecord from_file(const std::string& path, double depth,
                                   const Eigen::Vector3d& direction);

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -106,9 +107,7 @@ bool parse_args(int argc, char** argv, Args& a, std::string& error) {
   return true;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run_command(int argc, char** argv) {
   Args args;
   std::string error;
   if (argc >= 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
@@ -212,9 +211,37 @@ int main(int argc, char** argv) {
   } catch (const kelp::io::OutputError& e) {
     std::cerr << "kelp: output error: " << e.what() << "\n";
     return kExitOutput;
+  } catch (const std::bad_alloc&) {
+    throw;  // main's message
   } catch (const std::exception& e) {
     std::cerr << "kelp: error: " << e.what() << "\n";
     return kExitRunFailed;
   }
   return kExitOk;
+}
+
+}  // namespace
+
+// Every exception reaches a message and an exit code: case errors (2), output errors (4),
+// running out of memory and any other failure (3).
+int main(int argc, char** argv) {
+  try {
+    return run_command(argc, argv);
+  } catch (const kelp::casefile::CaseError& e) {
+    std::cerr << "kelp: error: " << e.what() << "\n";
+    return kExitCase;
+  } catch (const kelp::io::OutputError& e) {
+    std::cerr << "kelp: output error: " << e.what() << "\n";
+    return kExitOutput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "kelp: error: out of memory (the case needs more memory than this machine "
+                 "gives; kelp info shows a fluid scene's estimate)\n";
+    return kExitRunFailed;
+  } catch (const std::exception& e) {
+    std::cerr << "kelp: internal error: " << e.what() << "\n";
+    return kExitRunFailed;
+  } catch (...) {
+    std::cerr << "kelp: internal error: an unknown exception\n";
+    return kExitRunFailed;
+  }
 }

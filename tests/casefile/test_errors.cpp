@@ -140,6 +140,128 @@ const std::vector<ErrorCase>& corpus() {
        {"<line_load> in <stem name=\"s1\">: attribute 'q' = '-0.002' is out of range; allowed: "
         "real >= 0 [N/m]"}},
       {"text_content.xml", 5, {"<kelp name=\"bad\">: unexpected text 'hello'"}},
+      // Characters tinyxml2 would decode into a value cut short (segments="4&#0;0" read as 4).
+      {"nul_char_ref.xml",
+       6,
+       {"attribute 'segments' of <stem>: character reference '&#0;' to the NUL character",
+        "allowed: references to characters 1 to 0x10FFFF"}},
+      {"nul_hex_char_ref.xml",
+       6,
+       {"attribute 'segments' of <stem>: character reference '&#x00;' to the NUL character",
+        "allowed: references to characters 1 to 0x10FFFF"}},
+      {"nul_byte.xml",
+       6,
+       {"attribute 'segments' of <stem>: a NUL byte (character 0) at byte ",
+        "allowed: UTF-8 text without NUL bytes"}},
+      {"utf16_no_bom.xml",
+       1,
+       {"a NUL byte (character 0) at byte 1;", "allowed: UTF-8 text without NUL bytes",
+        "UTF-16 without a byte-order mark"}},
+      {"utf16_bom.xml",
+       0,
+       {"the file is UTF-16 encoded (its byte-order mark says so)",
+        "allowed: UTF-8 (or ASCII) text"}},
+      // tinyxml2's bare error codes, explained.
+      {"duplicate_attribute.xml",
+       0,
+       {"XML syntax error at line 7: attribute 'segments' is given twice in <stem> (first at "
+        "line 6)",
+        "allowed: each attribute at most once per element", "XML_ERROR_PARSING_ATTRIBUTE"}},
+      {"unquoted_attribute.xml",
+       0,
+       {"XML syntax error at line 5: malformed attribute (a value without quotes",
+        "allowed: name=\"value\""}},
+      {"mismatched_end_tag.xml",
+       0,
+       {"XML syntax error at line 3: an end tag that does not match the element open there",
+        "XML_ERROR_MISMATCHED_ELEMENT"}},
+      {"unclosed_comment.xml", 0, {"a comment '<!--' not closed by '-->'"}},
+      {"empty_file.xml", 0, {"empty case file; expected a <kelp> root element"}},
+      // Huge names and values are quoted cut short; no "did you mean" search on them.
+      {"long_value.xml",
+       5,
+       {"attribute 'length' = '" + std::string(60, '1') +
+        "... (100000 bytes)' is not a finite "
+        "number; allowed: real > 0 [m]"}},
+      {"long_attribute_name.xml",
+       6,
+       {"unknown attribute 'segmnetssegmnets", "... (100000 bytes)' (allowed: name, length,"}},
+      {"long_element_name.xml",
+       5,
+       {"unknown element <stmestme", "... (100000 bytes)> (allowed in <kelp>: gravity,"}},
+      {"long_word.xml",
+       6,
+       {"attribute 'joints' = 'henkyhenky",
+        "... (100000 bytes)' is not a known option; allowed: "
+        "one of: hencky, segment_ends"}},
+      {"long_stem_name.xml",
+       6,
+       {"<stem name=\"" + std::string(60, 's') +
+        "... (100000 bytes)\">: attribute 'segments' = "
+        "'0' is out of range; allowed: integer in [1, 10000]"}},
+      // Extreme numbers: the attribute that causes them, as a case error.
+      {"huge_length.xml",
+       5,
+       {"<stem name=\"s1\">: attribute 'length' = '1e308' gives a segment length length/segments "
+        "of 5e306 m,",
+        "outside [1e-200, 1e200]; allowed: values whose segment length, section, mass, "
+        "stiffness and inertia lie in [1e-200, 1e200] (SI units)"}},
+      {"denormal_diameter.xml",
+       5,
+       {"attribute 'diameter' = '1e-320' is a denormal number (0 < |value| < "
+        "2.2250738585072014e-308, below the smallest normal double); allowed: real > 0 [m]"}},
+      {"tiny_diameter.xml",
+       5,
+       {"attribute 'diameter' = '1e-60' gives a section second moment of ",
+        "outside [1e-200, 1e200]"}},
+      {"denormal_vector.xml",
+       6,
+       {"attribute 'base' = '1e-310 0 0' has component 1 '1e-310' that is a denormal number",
+        "allowed: vector \"x y z\" [m]"}},
+      {"segments_overflow.xml",
+       6,
+       {"attribute 'segments' = '99999999999999999999999' is out of range; allowed: integer in "
+        "[1, 10000]"}},
+      // Output frames are bounded.
+      {"output_interval_tiny.xml",
+       4,
+       {"<run>: attribute 'output_interval' = '1e-300' s gives 1e300 output frames over "
+        "end_time = 1 s, more than the limit of 1000000; allowed: output_interval >= end_time / "
+        "1000000 = 1e-6 s"}},
+      {"end_time_huge.xml",
+       4,
+       {"<run>: attribute 'output_interval' = '0.1' s gives 1e301 output frames over end_time "
+        "= 1e300 s, more than the limit of 1000000"}},
+      {"fluid_output_interval_tiny.xml",
+       10,
+       {"<output> in <fluid>: attribute 'interval' = '1e-300' s gives 1e300 output frames",
+        "allowed: interval >= end_time / 1000000 = 1e-6 s"}},
+      // Fluid leaving the domain: the outflow option and its limit.
+      {"outflow_bad_word.xml",
+       7,
+       {"<domain> in <fluid>: attribute 'outflow' = 'delete' is not a known option; allowed: "
+        "one of: stop, remove"}},
+      {"max_removed_without_remove.xml",
+       7,
+       {"attribute 'max_removed_fraction' = '0.1' is not allowed with outflow=\"stop\"; "
+        "allowed: 'max_removed_fraction' only with outflow=\"remove\""}},
+      {"max_removed_out_of_range.xml",
+       7,
+       {"attribute 'max_removed_fraction' = '1.5' is out of range; allowed: real in (0, 1]"}},
+      {"fluid_dp_denormal.xml",
+       6,
+       {"<fluid>: attribute 'dp' = '1e-310' is a denormal number", "allowed: real > 0 [m]"}},
+      // A coupled stem must lie inside the fluid's domain.
+      {"stem_outside_domain.xml",
+       7,
+       {"<stem name=\"stem\">: attribute 'base' = '0.5 0 0' puts the coupled stem's base at x = "
+        "0.5 m (envelope radius 0.01 m), outside the fluid <domain> (line 11) x from -0.08 to "
+        "0.08 m; allowed: a stem whose base, tip and envelope lie inside the domain"}},
+      {"stem_longer_than_domain.xml",
+       6,
+       {"<stem name=\"stem\">: attribute 'length' = '0.6' puts the coupled stem's tip at z = "
+        "0.6 m",
+        "outside the fluid <domain> (line 11) z from -0.04 to 0.565 m"}},
   };
   return cases;
 }

@@ -1,0 +1,7 @@
+<?xml version="1.0"?>
+<!-- a denormal diameter -->
+<kelp name="bad">
+  <run mode="dynamic" end_time="1" output_interval="0.1"/>
+  <stem name="s1" length="0.25" diameter="1e-320" youngs_modulus="0.82e6" poisson_ratio="0.5"
+        density="290" segments="20" base="0 0 0" direction="1 0 0"/>
+</kelp>
