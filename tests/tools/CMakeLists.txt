@@ -14,3 +14,28 @@ add_test(NAME tools.kelp_coupled_cli COMMAND ${KELP_PYTHON} -m unittest -v test_
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(tools.kelp_coupled_cli PROPERTIES LABELS "tools;coupling" TIMEOUT 300
   ENVIRONMENT "KELP_BIN=$<TARGET_FILE:kelp>;KELP_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+# Every shipped case runs to its end: shortened to a few seconds each in the default suite, as
+# shipped under the label validation (test_shipped_cases.py has the end times).
+file(GLOB KELP_SHIPPED_CASES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/xmlcases/*.xml)
+foreach(case_path ${KELP_SHIPPED_CASES})
+  get_filename_component(case ${case_path} NAME_WE)
+  foreach(mode short full)
+    set(test_name tools.shipped_${mode}.${case})
+    add_test(NAME ${test_name} COMMAND ${KELP_PYTHON} -m unittest -v test_shipped_cases
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    set(labels tools)
+    set(timeout 300)
+    if(mode STREQUAL "full")
+      set(labels validation)
+      set(timeout 36000)
+    endif()
+    set_tests_properties(${test_name} PROPERTIES LABELS "${labels}" TIMEOUT ${timeout}
+      ENVIRONMENT "KELP_BIN=$<TARGET_FILE:kelp>;KELP_SOURCE_DIR=${PROJECT_SOURCE_DIR};KELP_SHIPPED_CASES=${mode};KELP_SHIPPED_CASE=${case};OMP_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endforeach()
+# Hostile and extreme inputs end to end: outflow removal counted, non-regular and huge files,
+# tiny dp, out of memory, huge names, a coupled stem outside the fluid.
+add_test(NAME tools.kelp_reliability COMMAND ${KELP_PYTHON} -m unittest -v test_reliability
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(tools.kelp_reliability PROPERTIES LABELS tools TIMEOUT 300
+  ENVIRONMENT "KELP_BIN=$<TARGET_FILE:kelp>;KELP_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
