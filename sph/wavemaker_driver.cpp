@@ -113,8 +113,10 @@ void PistonWavemakerDriver<D>::move_to(Real t, const Rates<D>& latest, ParticleS
     s.correction = correction_;
     s.eta_error = eta_error;
     record_.push_back(s);
-    while (interval_ > 0 && next_sample_ <= t + 1e-12 * interval_)
-      next_sample_ += interval_;
+    // The next multiple of the interval after t (adding the interval until past t would never
+    // end for an interval below t's round-off, e.g. 1e-300 s: then every call samples).
+    if (interval_ > 0 && next_sample_ <= t + 1e-12 * interval_)
+      next_sample_ = (std::floor((t + 1e-12 * interval_) / interval_) + 1.0) * interval_;
   }
   first_call_ = false;
   last_call_ = t;

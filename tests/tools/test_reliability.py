@@ -8,6 +8,7 @@ a short message at once; a coupled stem outside the fluid is a case error.
 
 Run by ctest with Debian's python3: KELP_BIN and KELP_SOURCE_DIR come from the environment."""
 import os
+import re
 import resource
 import subprocess
 import tempfile
@@ -168,6 +169,19 @@ class Reliability(unittest.TestCase):
         self.assertIn("... (5120000 bytes)'", r.stderr)
         self.assertLess(len(r.stderr), 2000)
         self.assertLess(time.monotonic() - start, 10)
+
+    def test_tiny_sample_intervals_do_not_hang(self):
+        # The paddle record and a gauge every 1e-300 s: a sample every step, as with 0.
+        r = run("run", os.path.join(CASES, "flume2d_regular.xml"),
+                "--set", "fluid.wavemaker.record_interval=1e-300",
+                "--set", "fluid.gauge[eta_x050].interval=1e-300", "--set", "run.end_time=0.02",
+                "--set", "run.output_interval=0.01", "--out", os.path.join(self.dir, "out"),
+                timeout=60)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        with open(os.path.join(self.dir, "out", "paddle.csv")) as f:
+            rows = len(f.readlines())
+        steps = int(re.search(r"completed at t = \S+ s in \S+ s wall, (\d+) steps", r.stdout)[1])
+        self.assertGreaterEqual(rows, steps)  # a header and one row per step (and t = 0)
 
     def test_coupled_stem_longer_than_the_domain_is_a_case_error(self):
         r = run("run", os.path.join(CASES, "hydrostatic_tank.xml"), "--set", "stem.length=0.6",
