@@ -1280,21 +1280,11 @@ CaseSpec build_case(const Node& root, const std::string& file) {
 
 // --- the raw text: what tinyxml2 does not report, or reports as a bare code ---------------
 
-// Line numbers of byte offsets.
-class LineIndex {
- public:
-  explicit LineIndex(const std::string& text) {
-    for (std::size_t i = text.find('\n'); i != std::string::npos; i = text.find('\n', i + 1))
-      newlines_.push_back(i);
-  }
-  int line_of(std::size_t pos) const {
-    return 1 + static_cast<int>(std::lower_bound(newlines_.begin(), newlines_.end(), pos) -
-                                newlines_.begin());
-  }
-
- private:
-  std::vector<std::size_t> newlines_;
-};
+// The line of byte offset `pos` (counted only when a message needs it).
+int line_of(const std::string& text, std::size_t pos) {
+  return 1 + static_cast<int>(
+                 std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+}
 
 struct RawAttr {
   std::string name;
@@ -1391,10 +1381,9 @@ void check_raw_text(const std::string& xml, const std::string& file) {
                     "e.g. iconv -f " +
                     encoding + " -t UTF-8");
   }
-  const LineIndex lines(xml);
   const std::size_t nul = xml.find('\0');
   if (nul != std::string::npos) {
-    throw CaseError(file + ":" + std::to_string(lines.line_of(nul)) + ": " +
+    throw CaseError(file + ":" + std::to_string(line_of(xml, nul)) + ": " +
                     attribute_at(scan_tags(xml), nul) + "a NUL byte (character 0) at byte " +
                     std::to_string(nul) +
                     "; allowed: UTF-8 text without NUL bytes (a file with NUL bytes is "
@@ -1409,7 +1398,7 @@ void check_raw_text(const std::string& xml, const std::string& file) {
     while (k < xml.size() && xml[k] == '0')
       ++k;
     if (k > digits && k < xml.size() && xml[k] == ';') {
-      throw CaseError(file + ":" + std::to_string(lines.line_of(i)) + ": " +
+      throw CaseError(file + ":" + std::to_string(line_of(xml, i)) + ": " +
                       attribute_at(scan_tags(xml), i) + "character reference '" +
                       xml.substr(i, k + 1 - i) +
                       "' to the NUL character (a value would be cut short there); allowed: "
@@ -1422,15 +1411,14 @@ void check_raw_text(const std::string& xml, const std::string& file) {
 std::string explain_xml_error(const XMLDocument& doc, const std::string& xml, int& line) {
   switch (doc.ErrorID()) {
     case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE: {
-      const LineIndex lines(xml);
       for (const RawTag& t : scan_tags(xml)) {
         for (std::size_t a = 0; a < t.attrs.size(); ++a) {
           for (std::size_t b = 0; b < a; ++b) {
             if (t.attrs[a].name == t.attrs[b].name) {
-              line = lines.line_of(t.attrs[a].at);
+              line = line_of(xml, t.attrs[a].at);
               return "attribute '" + clip(t.attrs[a].name) + "' is given twice in <" +
                      clip(t.name) + "> (first at line " +
-                     std::to_string(lines.line_of(t.attrs[b].at)) +
+                     std::to_string(line_of(xml, t.attrs[b].at)) +
                      "); allowed: each attribute at most once per element";
             }
           }
@@ -1458,6 +1446,10 @@ std::string explain_xml_error(const XMLDocument& doc, const std::string& xml, in
       return "a malformed '<!...>' construct";
     case tinyxml2::XML_ERROR_EMPTY_DOCUMENT:
       return "no element in the file";
+    case tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED:
+      return "elements nested more than " + std::to_string(TINYXML2_MAX_ELEMENT_DEPTH) +
+             " deep; allowed: the nesting of docs/FORMAT.md (elements at most 2 levels below "
+             "<kelp>)";
     default:
       return "malformed XML";
   }

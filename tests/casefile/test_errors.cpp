@@ -176,6 +176,11 @@ const std::vector<ErrorCase>& corpus() {
        {"XML syntax error at line 3: an end tag that does not match the element open there",
         "XML_ERROR_MISMATCHED_ELEMENT"}},
       {"unclosed_comment.xml", 0, {"a comment '<!--' not closed by '-->'"}},
+      {"nesting_too_deep.xml",
+       0,
+       {"XML syntax error at line 4: elements nested more than 100 deep; allowed: the nesting of "
+        "docs/FORMAT.md",
+        "XML_ELEMENT_DEPTH_EXCEEDED"}},
       {"empty_file.xml", 0, {"empty case file; expected a <kelp> root element"}},
       // Huge names and values are quoted cut short; no "did you mean" search on them.
       {"long_value.xml",
