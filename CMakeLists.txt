@@ -11,6 +11,25 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(KELP_WERROR "Treat compiler warnings as errors" ON)
+# Sanitizer builds: AddressSanitizer + UndefinedBehaviorSanitizer on every target.
+option(KELP_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# The libFuzzer harness of the case loader (tests/fuzz; clang only; implies KELP_SANITIZE and
+# instruments every library for coverage).
+option(KELP_FUZZ "Build the libFuzzer harness of the case loader (clang)" OFF)
+if(KELP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "KELP_FUZZ needs clang: -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(KELP_SANITIZE ON)
+  set(KELP_WERROR OFF)  # the tree is kept warning-free for gcc; clang warns about other things
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(KELP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # Instrumented loops do not vectorise: clang's notes about `omp simd` are no errors here.
+  add_compile_options($<$<CXX_COMPILER_ID:Clang>:-Wno-pass-failed>)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 add_library(kelp_warnings INTERFACE)
 target_compile_options(kelp_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                                -Wno-sign-conversion $<$<BOOL:${KELP_WERROR}>:-Werror>)
