@@ -1097,8 +1097,8 @@ void check_frame_count(const std::string& file, int line, const std::string& lab
 
 // A stem's derived figures (segment length, section, mass, stiffness, inertia) must stay within
 // [kDerivedMin, kDerivedMax] in SI units: beyond them the integrator's products (mass times
-// acceleration, stiffness times angle) overflow or underflow (length="1e308" overflows the
-// mass, diameter="1e-200" underflows the second moment to 0, a singular system).
+// acceleration, stiffness times angle) overflow or underflow (length="1e308" gives segments of
+// 5e306 m and an infinite mass; diameter="1e-100" a second moment of 0, a singular system).
 constexpr double kDerivedMin = 1e-200;
 constexpr double kDerivedMax = 1e200;
 
