@@ -149,7 +149,12 @@ class Reliability(unittest.TestCase):
             self.assertLess(time.monotonic() - start, 10)
 
     def test_out_of_memory_is_reported_not_aborted(self):
-        # 1.25 million particles (about 600 MB) in an address space of 400 MB.
+        # 3.1 million particles (about 1.5 GB by kelp's estimate, which the memory available must
+        # allow) in an address space of 400 MB.
+        with open("/proc/meminfo") as f:
+            available = next(int(l.split()[1]) for l in f if l.startswith("MemAvailable:")) * 1024
+        if available < 3e9:
+            self.skipTest("needs 3 GB available for kelp's estimate to pass")
         r = run("run", os.path.join(CASES, "dambreak2d.xml"), "--set", "fluid.dp=0.0002",
                 "--set", "run.end_time=0.001", "--set", "run.output_interval=0.001",
                 "--out", os.path.join(self.dir, "out"), limit_as=400 * 1024 * 1024)
