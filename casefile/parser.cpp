@@ -151,13 +151,15 @@ std::string parse_value(const AttrDef& def, const std::string& raw, Value& out) 
     }
     case AttrType::Vector3: {
       std::istringstream in(s);
-      std::vector<std::string> tokens;
-      std::string t;
-      while (in >> t)
-        tokens.push_back(t);
-      if (tokens.size() != 3) {
-        return "has " + std::to_string(tokens.size()) + " component" +
-               (tokens.size() == 1 ? "" : "s") + " (3 needed)";
+      std::vector<std::string> tokens;  // the first three; the others only counted
+      std::size_t count = 0;
+      for (std::string t; in >> t; ++count) {
+        if (tokens.size() < 3)
+          tokens.push_back(t);
+      }
+      if (count != 3) {
+        return "has " + std::to_string(count) + " component" + (count == 1 ? "" : "s") +
+               " (3 needed)";
       }
       Eigen::Vector3d v;
       for (int i = 0; i < 3; ++i) {

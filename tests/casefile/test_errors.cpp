@@ -223,6 +223,11 @@ const std::vector<ErrorCase>& corpus() {
        6,
        {"attribute 'base' = '1e-310 0 0' has component 1 '1e-310' that is a denormal number",
         "allowed: vector \"x y z\" [m]"}},
+      {"vector_many_components.xml",
+       6,
+       {"attribute 'base' = '0 0 0 0 0 0",
+        "... (199999 bytes)' has 100000 components (3 "
+        "needed); allowed: vector \"x y z\" [m]"}},
       {"segments_overflow.xml",
        6,
        {"attribute 'segments' = '99999999999999999999999' is out of range; allowed: integer in "
