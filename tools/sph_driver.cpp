@@ -92,6 +92,10 @@ double memory_estimate_bytes(double n, double h, double dp) {
 // Most particles a fluid scene may have whatever the memory (10^9 particles need about 0.5 TB).
 constexpr double kMaxParticles = 1e9;
 constexpr double kGiB = 1024.0 * kMiB;
+// Most cells of the neighbour grids over the domain, and their memory [bytes per cell] (the
+// cell offsets of the grid and of the neighbour list's own grid).
+constexpr double kMaxCells = 1e9;
+constexpr double kBytesPerCell = 16.0;
 
 // Memory the system can still give without swapping (/proc/meminfo MemAvailable) [bytes];
 // 0 when unknown.
@@ -116,18 +120,42 @@ void check_scene_size(const casefile::CaseSpec& spec) {
   const double h = fs.coefh * std::sqrt(static_cast<double>(D)) * dp;
   const double bytes = memory_estimate_bytes<D>(n, h, dp);
   const double available = available_memory_bytes();
-  const bool too_many = !(n <= kMaxParticles);
-  const bool too_big = available > 0 && !(bytes <= available);
-  if (!too_many && !too_big)
-    return;
-  // Particles and bytes scale as dp^-D.
-  const double excess =
-      std::max(too_many ? n / kMaxParticles : 0.0, too_big ? bytes / available : 0.0);
+  // The neighbour grids: cells of h over the domain (sph::CellGrid, sub = 2), an offset each.
+  auto check_domain_cells = [&](const auto& shown) {
+    double cells = 1;
+    for (int k = 0; k < 3; ++k) {
+      if (D == 3 || k != 1)
+        cells *= std::max(1.0, std::floor((fs.domain_hi[k] - fs.domain_lo[k]) / h));
+    }
+    const double cell_bytes = cells * kBytesPerCell;
+    if (cells <= kMaxCells && (available <= 0 || cell_bytes + bytes <= available))
+      return;
+    std::ostringstream m;
+    m << fs.file << ":" << fs.domain_line << ": <domain>: attributes 'lo' and 'hi' span "
+      << shown(cells) << " neighbour-grid cells of h = " << shown(h) << " m ("
+      << shown(cell_bytes / kGiB) << " GiB), more than ";
+    if (!(cells <= kMaxCells))
+      m << "the limit of " << shown(kMaxCells) << " cells";
+    else
+      m << "the memory available with the particles (MemAvailable " << shown(available / kGiB)
+        << " GiB)";
+    m << "; allowed: a domain that just encloses the scene (it may extend a few h beyond it)";
+    throw casefile::CaseError(m.str());
+  };
   auto shown = [](double v) {  // three digits
     char text[32];
     std::snprintf(text, sizeof text, "%.3g", v);
     return casefile::format_real(std::strtod(text, nullptr));
   };
+  const bool too_many = !(n <= kMaxParticles);
+  const bool too_big = available > 0 && !(bytes <= available);
+  if (!too_many && !too_big) {
+    check_domain_cells(shown);
+    return;
+  }
+  // Particles and bytes scale as dp^-D.
+  const double excess =
+      std::max(too_many ? n / kMaxParticles : 0.0, too_big ? bytes / available : 0.0);
   std::ostringstream m;
   m << fs.file << ":" << fs.line << ": <fluid>: attribute 'dp' = '" << casefile::format_real(dp)
     << "' m gives about " << shown(n) << " particles (the parts' lattice volumes / dp^" << D

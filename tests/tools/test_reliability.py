@@ -148,6 +148,21 @@ class Reliability(unittest.TestCase):
             self.assertIn("; allowed: dp >= ", r.stderr)
             self.assertLess(time.monotonic() - start, 10)
 
+    def test_huge_domain_is_refused_before_allocation(self):
+        with open(os.path.join(CASES, "dambreak2d.xml")) as f:
+            text = f.read()
+        case = self.write("huge_domain.xml", text.replace(
+            '<domain lo="-0.04 0 -0.04" hi="1.29 0 1"', '<domain lo="-1e6 0 -1e6" hi="1e6 0 1e6"'))
+        for command in ("info", "run"):
+            args = [command, case] + (["--out", os.path.join(self.dir, "out")]
+                                      if command == "run" else [])
+            r = run(*args, timeout=20)
+            self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+            self.assertIn("huge_domain.xml:19: <domain>: attributes 'lo' and 'hi' span 2e16 "
+                          "neighbour-grid cells of h = 0.0141 m", r.stderr)
+            self.assertIn("more than the limit of 1e9 cells; allowed: a domain that just "
+                          "encloses the scene", r.stderr)
+
     def test_out_of_memory_is_reported_not_aborted(self):
         # 3.1 million particles (about 1.5 GB by kelp's estimate, which the memory available must
         # allow) in an address space of 400 MB.
