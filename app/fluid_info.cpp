@@ -20,18 +20,6 @@ namespace {
 
 constexpr double kMiB = 1024.0 * 1024.0;
 
-// Rough memory of a run [bytes]: the particle arrays, the rates and scratch of the interaction
-// pass, the integrator's copies, the cell grid and the neighbour list (pairs within 2h stored
-// once, 4 bytes each, with a skin). Calibrated against VmHWM of runs (docs/SPH.md).
-template <int D>
-double memory_estimate_bytes(std::size_t n, double h, double dp) {
-  constexpr double kPi = 3.14159265358979323846;
-  const double r = 2.0 * h / dp;  // search radius in dp
-  const double neighbours = D == 2 ? kPi * r * r : 4.0 / 3.0 * kPi * r * r * r;
-  const double per_particle = (D == 2 ? 450.0 : 560.0) + 0.5 * neighbours * 4.0 * 1.5;
-  return static_cast<double>(n) * per_particle;
-}
-
 // The wave flume's figures: the target wave (k, wavelength, kh, Ursell number), the paddle
 // stroke, the resolution ratios and the validity warnings.
 template <int D>
@@ -137,7 +125,7 @@ void fluid_info(const casefile::CaseSpec& spec, std::ostream& out) {
   out << "\n    -> dt ~ " << dt << " s (" << limit << "), about " << std::setprecision(3) << steps
       << " steps to end_time " << spec.run.end_time << " s"
       << " (moving water shortens dt: c_max grows with the density, and the viscous term adds)\n";
-  const double mem = memory_estimate_bytes<D>(n, model.h, model.opt.dp);
+  const double mem = memory_estimate_bytes<D>(static_cast<double>(n), model.h, model.opt.dp);
   const double interval = fs.output.interval ? *fs.output.interval : spec.run.output_interval;
   const std::size_t written = fs.output.boundary_particles ? n : nf;
   const double frame_bytes = static_cast<double>(written) * 8.0 * 4.0;  // 8 float32 per particle

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <iomanip>
+#include <limits>
 #include <memory>
 #include <ostream>
 #include <sstream>
@@ -85,7 +86,33 @@ struct FrameMaker {
       f.density[r] = p.rho[i];
       f.pressure[r] = press[i];
     }
+    // outflow="remove": a removed particle keeps its row with its state when it left.
+    for (const sph::RemovedParticle<D>& q : sim.removed()) {
+      const long row = index_of_id[static_cast<std::size_t>(q.id)];
+      if (row < 0)
+        continue;
+      const auto r = static_cast<std::size_t>(row);
+      const Eigen::Vector3d x = sph::to_world<D>(q.pos);
+      const Eigen::Vector3d v = sph::to_world<D>(q.vel);
+      for (int k = 0; k < 3; ++k) {
+        f.position[3 * r + static_cast<std::size_t>(k)] = x[k];
+        f.velocity[3 * r + static_cast<std::size_t>(k)] = v[k];
+      }
+      f.density[r] = q.rho;
+      f.pressure[r] = sim.model().eos.pressure(q.rho);
+    }
     return f;
+  }
+
+  // Per written row: when the particle was removed (NaN: never).
+  std::vector<double> removal_times(const sph::Simulation<D>& sim) const {
+    std::vector<double> t(ids.size(), std::numeric_limits<double>::quiet_NaN());
+    for (const sph::RemovedParticle<D>& q : sim.removed()) {
+      const long row = index_of_id[static_cast<std::size_t>(q.id)];
+      if (row >= 0)
+        t[static_cast<std::size_t>(row)] = q.time;
+    }
+    return t;
   }
 };
 
@@ -198,10 +225,13 @@ class FluidScene : public RunScene {
                        {"c0", model.c0},           {"rho0", model.opt.rho0},
                        {"gamma", model.opt.gamma}, {"h_swl", model.opt.h_swl},
                        {"cfl", model.opt.cfl}};
-    info.text_attributes = {
-        {"kernel", word_of(model.opt.kernel)},       {"scheme", word_of(model.opt.scheme)},
-        {"viscosity", word_of(model.opt.viscosity)}, {"turbulence", word_of(model.opt.turbulence)},
-        {"diffusion", word_of(model.opt.diffusion)}, {"case_file", spec.file}};
+    info.text_attributes = {{"kernel", word_of(model.opt.kernel)},
+                            {"scheme", word_of(model.opt.scheme)},
+                            {"viscosity", word_of(model.opt.viscosity)},
+                            {"turbulence", word_of(model.opt.turbulence)},
+                            {"diffusion", word_of(model.opt.diffusion)},
+                            {"outflow", word_of(model.opt.outflow)},
+                            {"case_file", spec.file}};
     output_ = std::make_unique<io::SphOutput>(options.output_dir, spec.name, info);
     gauges_ =
         std::make_unique<GaugeRecorder<D>>(options.output_dir, scene.gauges, model, sim_->domain());
@@ -270,6 +300,7 @@ class FluidScene : public RunScene {
 
   void write_frame() override {
     output_->write_frame(sim_->time(), frames_->frame(*sim_));
+    record_removed();
     if (!stem_output_)
       return;
     std::vector<io::StemFrame> stem_frames;
@@ -307,6 +338,9 @@ class FluidScene : public RunScene {
   }
 
   void close(const std::string& status) override {
+    record_removed();
+    if (removes())
+      output_->write_removal_times(frames_->removal_times(*sim_));
     if (paddle_)
       write_paddle_csv(options_.output_dir + "/paddle.csv", paddle_->record());
     output_->set_status(status);
@@ -318,6 +352,9 @@ class FluidScene : public RunScene {
   }
 
   void summarise(RunSummary& summary) const override {
+    summary.removed_particles = sim_->removed().size();
+    summary.removed_mass = sim_->removed_mass();
+    summary.removed_fraction = removed_fraction();
     for (const CaseStem& c : assembly_.stems)
       summary.stems.push_back(stem_summary(c.stem));
   }
@@ -339,6 +376,13 @@ class FluidScene : public RunScene {
                   ? "; the state at the failure is in /diagnostic (fluid_diagnostic.xmf)"
                   : "")
           << "\n";
+    }
+    if (removes()) {
+      log << std::setprecision(4) << "kelp: outflow: " << s.removed_particles
+          << " fluid particles left the domain and were removed, mass " << s.removed_mass
+          << (D == 2 ? " kg/m" : " kg") << " = " << 100.0 * s.removed_fraction
+          << " % of the initial fluid mass (limit "
+          << 100.0 * sim_->model().opt.max_removed_fraction << " %)\n";
     }
     for (std::size_t k = 0; k < assembly_.stems.size(); ++k) {
       print_stem_summary(log, s.stems[k]);
@@ -364,6 +408,20 @@ class FluidScene : public RunScene {
 
  private:
   void record_gauges(double t) { gauges_->record(t, sim_->particles()); }
+  bool removes() const { return sim_->model().opt.outflow == sph::Outflow::Remove; }
+  double removed_fraction() const {
+    const double m0 = sim_->initial_fluid_mass();
+    return m0 > 0 ? sim_->removed_mass() / m0 : 0.0;
+  }
+  // outflow="remove": the removed count, mass and fraction as fluid.h5 attributes.
+  void record_removed() {
+    if (!removes())
+      return;
+    output_->set_attribute("max_removed_fraction", sim_->model().opt.max_removed_fraction);
+    output_->set_attribute("removed_particles", static_cast<double>(sim_->removed().size()));
+    output_->set_attribute("removed_mass", sim_->removed_mass());
+    output_->set_attribute("removed_mass_fraction", removed_fraction());
+  }
 
   const casefile::CaseSpec& spec_;
   const RunOptions& options_;

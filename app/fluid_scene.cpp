@@ -1,11 +1,15 @@
 // A case's fluid scene with its coupled stems (app/fluid_scene.hpp).
 #include "app/fluid_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
 #include "casefile/parser.hpp"
+#include "casefile/schema.hpp"
 
 namespace kelp::app {
 
@@ -76,10 +80,91 @@ std::vector<CaseStem> attach_case_stems(const casefile::CaseSpec& spec, sph::Sce
   return stems;
 }
 
+// Most particles a fluid scene may have whatever the memory (10^9 particles need ~0.5 TB).
+constexpr double kMaxParticles = 1e9;
+constexpr double kGiB = 1024.0 * 1024.0 * 1024.0;
+// Most cells of the neighbour grids over the domain, and their memory [bytes per cell] (the
+// cell offsets of the grid and of the neighbour list's own grid).
+constexpr double kMaxCells = 1e9;
+constexpr double kBytesPerCell = 16.0;
+
+// A number with three significant digits, as the case file writes it.
+std::string shown(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", v);
+  return casefile::format_real(std::strtod(text, nullptr));
+}
+
+// Refuses a scene too large for this machine by its estimate (assemble_fluid).
+template <int D>
+void check_scene_size(const casefile::CaseSpec& spec) {
+  constexpr double kPi = 3.14159265358979323846;
+  const sph::FluidSceneSpec& fs = *spec.fluid;
+  const double dp = fs.dp;
+  double n = sph::estimate_particles(fs);
+  for (const casefile::StemCaseSpec& stem : spec.stems) {
+    const double d =
+        std::max(stem.rod.section.diameter, stem.coupling.options.particles.envelope_diameter);
+    n += kPi * d * d / 4.0 * stem.rod.length / (dp * dp * dp);
+  }
+  const double h = fs.coefh * std::sqrt(static_cast<double>(D)) * dp;
+  const double bytes = memory_estimate_bytes<D>(n, h, dp);
+  const double available = available_memory_bytes();
+  const bool too_many = !(n <= kMaxParticles);
+  const bool too_big = available > 0 && !(bytes <= available);
+  if (too_many || too_big) {
+    // Particles and bytes scale as dp^-D.
+    const double excess =
+        std::max(too_many ? n / kMaxParticles : 0.0, too_big ? bytes / available : 0.0);
+    std::ostringstream m;
+    m << fs.file << ":" << fs.line << ": <fluid>: attribute 'dp' = '" << casefile::format_real(dp)
+      << "' m gives about " << shown(n) << " particles (the parts' lattice volumes / dp^" << D
+      << ") and about " << shown(bytes / kGiB) << " GiB of memory, more than ";
+    if (too_many)
+      m << "the limit of " << shown(kMaxParticles) << " particles" << (too_big ? " and " : "");
+    if (too_big)
+      m << "the memory available (MemAvailable " << shown(available / kGiB) << " GiB)";
+    m << "; allowed: dp >= " << shown(dp * std::pow(excess, 1.0 / D) * 1.01) << " m for this scene";
+    throw casefile::CaseError(m.str());
+  }
+  // The neighbour grids: cells of h over the domain (sph::CellGrid, sub = 2), an offset each.
+  double cells = 1;
+  for (int k = 0; k < 3; ++k) {
+    if (D == 3 || k != 1)
+      cells *= std::max(1.0, std::floor((fs.domain_hi[k] - fs.domain_lo[k]) / h));
+  }
+  const double cell_bytes = cells * kBytesPerCell;
+  if (cells <= kMaxCells && (available <= 0 || cell_bytes + bytes <= available))
+    return;
+  std::ostringstream m;
+  m << fs.file << ":" << fs.domain_line << ": <domain>: attributes 'lo' and 'hi' span "
+    << shown(cells) << " neighbour-grid cells of h = " << shown(h) << " m ("
+    << shown(cell_bytes / kGiB) << " GiB), more than ";
+  if (!(cells <= kMaxCells))
+    m << "the limit of " << shown(kMaxCells) << " cells";
+  else
+    m << "the memory available with the particles (MemAvailable " << shown(available / kGiB)
+      << " GiB)";
+  m << "; allowed: a domain that just encloses the scene (it may extend a few h beyond it)";
+  throw casefile::CaseError(m.str());
+}
+
 }  // namespace
 
 template <int D>
+double memory_estimate_bytes(double n, double h, double dp) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double r = 2.0 * h / dp;  // search radius in dp
+  const double neighbours = D == 2 ? kPi * r * r : 4.0 / 3.0 * kPi * r * r * r;
+  const double per_particle = (D == 2 ? 450.0 : 560.0) + 0.5 * neighbours * 4.0 * 1.5;
+  return n * per_particle;
+}
+
+template <int D>
 FluidAssembly<D> assemble_fluid(const casefile::CaseSpec& spec) {
+  if (!spec.fluid)
+    throw casefile::CaseError(spec.file + ": the case has no <fluid> scene");
+  check_scene_size<D>(spec);
   FluidAssembly<D> a{build<D>(spec), {}};
   if constexpr (D == 3)
     a.stems = attach_case_stems(spec, a.scene);
@@ -108,6 +193,8 @@ std::vector<std::string> coupled_stem_warnings(const casefile::CaseSpec& spec) {
   return out;
 }
 
+template double memory_estimate_bytes<2>(double, double, double);
+template double memory_estimate_bytes<3>(double, double, double);
 template FluidAssembly<2> assemble_fluid<2>(const casefile::CaseSpec&);
 template FluidAssembly<3> assemble_fluid<3>(const casefile::CaseSpec&);
 

@@ -29,8 +29,17 @@ struct FluidAssembly {
   std::vector<CaseStem> stems;  // 3D only (the parser refuses stems in a 2D fluid)
 };
 
-// Builds the case's fluid scene and attaches its stems. Throws casefile::CaseError naming the
-// file, line, element and attribute of a problem.
+// Rough memory of a run of n particles [bytes]: the particle arrays, the rates and scratch of
+// the interaction pass, the integrator's copies, the cell grid and the neighbour list (pairs
+// within 2h stored once, 4 bytes each, with a skin). Calibrated against VmHWM of runs
+// (docs/SPH.md).
+template <int D>
+double memory_estimate_bytes(double n, double h, double dp);
+
+// Builds the case's fluid scene and attaches its stems, after refusing, before anything is
+// allocated, a scene whose particle or memory estimate exceeds what this machine can hold
+// (a CaseError naming <fluid> dp and the dp that would fit, or <domain> lo/hi). Throws
+// casefile::CaseError naming the file, line, element and attribute of a problem.
 template <int D>
 FluidAssembly<D> assemble_fluid(const casefile::CaseSpec& spec);
 

@@ -145,17 +145,28 @@ std::string seconds_text(double s) {
   return o.str();
 }
 
-double peak_memory_bytes() {
-  std::ifstream in("/proc/self/status");
+namespace {
+// A "KEY: N kB" line of a Linux /proc file, in bytes (0 when unknown).
+double proc_bytes(const char* file, const std::string& key) {
+  std::ifstream in(file);
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("VmHWM:", 0) == 0) {
-      std::istringstream s(line.substr(6));
+    if (line.rfind(key + ":", 0) == 0) {
+      std::istringstream s(line.substr(key.size() + 1));
       double kib = 0;
       s >> kib;
       return kib * 1024.0;
     }
   }
   return 0;
+}
+}  // namespace
+
+double peak_memory_bytes() {
+  return proc_bytes("/proc/self/status", "VmHWM");
+}
+
+double available_memory_bytes() {
+  return proc_bytes("/proc/meminfo", "MemAvailable");
 }
 
 }  // namespace kelp::app

@@ -34,6 +34,11 @@ struct RunSummary {
   int frames = 0;
   bool static_converged = false;
   std::vector<StemSummary> stems;
+  // Fluid with outflow="remove": particles removed, their mass and its fraction of the initial
+  // fluid mass.
+  std::size_t removed_particles = 0;
+  double removed_mass = 0.0;      // [kg] (2D: kg/m)
+  double removed_fraction = 0.0;  // [-]
 };
 
 struct RunOptions {
@@ -121,5 +126,8 @@ RunSummary run_loop(RunScene& scene, double end_time, double interval, std::ostr
 std::string seconds_text(double s);
 // Peak resident memory of this process [bytes] (Linux VmHWM; 0 when unknown).
 double peak_memory_bytes();
+// Memory the system can still give without swapping [bytes] (Linux MemAvailable; 0 when
+// unknown).
+double available_memory_bytes();
 
 }  // namespace kelp::app

@@ -143,6 +143,8 @@ struct FluidSceneSpec {
   // Domain.
   Eigen::Vector3d domain_lo = Eigen::Vector3d::Zero(), domain_hi = Eigen::Vector3d::Zero();
   bool periodic_x = false, periodic_y = false;
+  Outflow outflow = Outflow::Stop;     // FluidOptions::outflow
+  double max_removed_fraction = 0.01;  // FluidOptions::max_removed_fraction
   int domain_line = 0;
   // Parts, in file order within each kind.
   std::vector<FluidBoxSpec> fluid_boxes;
@@ -199,6 +201,11 @@ Vec<D> to_solver(const Eigen::Vector3d& x);
 // Solver coordinates -> world: 2D (x, 0, z).
 template <int D>
 Eigen::Vector3d to_world(const Vec<D>& x);
+
+// About how many particles the scene's parts make, from their sizes alone (lattice volumes /
+// dp^dimension: fluid boxes, boundary boxes, tank walls, cylinders, the paddle), without
+// building anything; a real number so that a tiny dp cannot overflow it (it may be inf).
+double estimate_particles(const FluidSceneSpec& spec);
 
 // Builds the scene: particles of every part on the global lattice (fluid boxes, tanks,
 // boundary boxes, cylinders), hydrostatic initial density of hydrostatic fluid boxes and of the

@@ -24,6 +24,10 @@ enum class TimeScheme { Symplectic, Verlet };
 // Boundary density: Dbc = continuity over fluid neighbours (Crespo et al. 2007); Mdbc =
 // first-order extrapolation from a ghost node mirrored into the fluid (English et al. 2022).
 enum class BoundaryMethod { Dbc, Mdbc };
+// A fluid particle that leaves the domain on a non-periodic axis: Stop ends the run with a
+// diagnosis; Remove takes it out of the simulation and counts it (as DualSPHysics does), up to
+// a limit on the removed fraction of the fluid mass (FluidOptions::max_removed_fraction).
+enum class Outflow { Stop, Remove };
 
 // Fluid particles move by the momentum equation; boundary particles (DBC) only evolve their
 // density. Fixed boundaries stay where they are; moving ones follow an imposed motion.
@@ -50,6 +54,10 @@ constexpr std::array<OptionWord<TimeScheme>, 2> option_words(TimeScheme) {
 }
 constexpr std::array<OptionWord<BoundaryMethod>, 2> option_words(BoundaryMethod) {
   return {{{BoundaryMethod::Dbc, "dbc"}, {BoundaryMethod::Mdbc, "mdbc"}}};
+}
+
+constexpr std::array<OptionWord<Outflow>, 2> option_words(Outflow) {
+  return {{{Outflow::Stop, "stop"}, {Outflow::Remove, "remove"}}};
 }
 
 const char* to_string(ParticleKind k);

@@ -34,6 +34,7 @@ TEST(OptionWords, EveryTableRoundTrips) {
   expect_round_trip<sph::Viscosity>(2);
   expect_round_trip<sph::TimeScheme>(2);
   expect_round_trip<sph::BoundaryMethod>(2);
+  expect_round_trip<sph::Outflow>(2);
   expect_round_trip<sph::Turbulence>(2);
   expect_round_trip<sph::GaugeQuantity>(3);
   expect_round_trip<sph::WaveKind>(2);
