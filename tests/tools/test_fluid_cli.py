@@ -110,6 +110,33 @@ class FluidCli(unittest.TestCase):
         with open(os.path.join(out, "fluid.xmf")) as f:
             self.assertEqual(len(re.findall(r'<Grid Name="frame_\d+"', f.read())), n)
 
+    def test_sigterm_and_sigint_stop_cleanly_with_complete_output(self):
+        # A signal finishes the current step, closes every file with the status "interrupted
+        # at t = ..." and exits 128 + the signal; the snapshots up to then are complete.
+        import signal
+        import time
+        for sig, code in ((signal.SIGTERM, 143), (signal.SIGINT, 130)):
+            with self.subTest(signal=sig.name):
+                out = os.path.join(self.out, "stop_%d" % sig)
+                env = dict(os.environ, OMP_NUM_THREADS="1")
+                p = subprocess.Popen([KELP, "run", STILL, "--out", out, "--set",
+                                      "run.end_time=1000"], stdout=subprocess.PIPE,
+                                     stderr=subprocess.PIPE, text=True, env=env)
+                fluid = os.path.join(out, "fluid.h5")
+                time.sleep(4.0)  # a few snapshots (still_tank2d: about 0.1 s simulated per s)
+                p.send_signal(sig)
+                stdout, stderr = p.communicate(timeout=60)
+                self.assertEqual(p.returncode, code, stdout + stderr)
+                self.assertIn("stopped by signal %d at t = " % sig, stderr)
+                with h5py.File(fluid, "r") as f:
+                    status = f.attrs["status"]
+                    status = status.decode() if isinstance(status, bytes) else status
+                    self.assertTrue(status.startswith("interrupted at t = "), status)
+                    t = f["fluid/time"][:]
+                    self.assertGreaterEqual(len(t), 2)
+                    self.assertTrue(np.all(np.isfinite(f["fluid/position"][-1])))
+                    self.assertLess(t[-1], 1000.0)
+
     def test_scene_errors_name_element_and_line(self):
         # A water block reaching into the tank's right wall.
         r = run("check", STILL)
