@@ -101,6 +101,37 @@ std::vector<std::complex<double>> harmonic_fit(const std::vector<double>& t,
   return z;
 }
 
+HarmonicComparison compare_harmonics(const std::vector<double>& t, const std::vector<double>& y,
+                                     const std::vector<double>& target, double omega, double t0,
+                                     double t1) {
+  if (target.size() != t.size())
+    throw std::invalid_argument("compare_harmonics: t and target differ in length");
+  const auto zm = harmonic_fit(t, y, omega, 3, t0, t1);
+  const auto zt = harmonic_fit(t, target, omega, 3, t0, t1);
+  HarmonicComparison c;
+  c.amplitude1 = std::abs(zm[1]);
+  c.target1 = std::abs(zt[1]);
+  // Re(Z exp(-i omega t)): a lag tau gives Z_measured = Z_target exp(i omega tau).
+  c.phase1_deg = std::arg(zm[1] / zt[1]) * 180.0 / kPi;
+  c.amplitude2 = std::abs(zm[2]);
+  c.target2 = std::abs(zt[2]);
+  c.mean = zm[0].real();
+  const double period = 2 * kPi / omega;
+  const auto mean_over = [&](double a, double b) {
+    double sum = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t[i] >= a && t[i] < b && std::isfinite(y[i])) {
+        sum += y[i];
+        ++n;
+      }
+    }
+    return n > 0 ? sum / n : 0.0;
+  };
+  c.mean_drift = mean_over(t1 - period, t1) - mean_over(t0, t0 + period);
+  return c;
+}
+
 ReflectionSplit goda_suzuki(std::complex<double> z1, double x1, std::complex<double> z2, double x2,
                             double k) {
   const double s = std::sin(k * (x2 - x1));

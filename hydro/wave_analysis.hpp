@@ -30,6 +30,22 @@ std::vector<std::complex<double>> harmonic_fit(const std::vector<double>& t,
                                                const std::vector<double>& y, double omega,
                                                int harmonics, double t0, double t1);
 
+// A measured record against a target record at the same sample times, over [t0, t1]: the first
+// two harmonics of both by harmonic_fit. phase1 is arg(Z1 measured / Z1 target) in degrees
+// (positive: the measured wave lags the target, its crest passes later); mean_drift the
+// measured record's mean over the last period of the window minus that over the first.
+struct HarmonicComparison {
+  double amplitude1 = 0, target1 = 0;  // |Z1| measured, target
+  double phase1_deg = 0;               // arg(Z1 / Z1_target) [deg]
+  double amplitude2 = 0, target2 = 0;  // |Z2| measured, target
+  double mean = 0;                     // measured mean over [t0, t1]
+  double mean_drift = 0;               // mean(last period) - mean(first period)
+  double amplitude1_error() const { return amplitude1 / target1 - 1.0; }
+};
+HarmonicComparison compare_harmonics(const std::vector<double>& t, const std::vector<double>& y,
+                                     const std::vector<double>& target, double omega, double t0,
+                                     double t1);
+
 // Goda & Suzuki (1976): first-harmonic complex amplitudes Z1, Z2 (as from harmonic_fit) at
 // gauges x1 and x2 of a wave of number k give the incident and reflected amplitudes,
 // Z(x) = I exp(i k x) + R exp(-i k x). Ill-conditioned when k |x2 - x1| is near a multiple of
