@@ -1012,6 +1012,32 @@ sph::FluidSceneSpec build_fluid(const Node& n, const std::string& file) {
       z.beta = real_at(*c, "beta");
       z.line = c->line;
       f.damping_zones.push_back(z);
+    } else if (tag == "wave_window") {
+      sph::WaveWindowSceneSpec w;
+      w.order =
+          int_at(*c, "order") == 1 ? sph::WindowWaveOrder::Linear : sph::WindowWaveOrder::Second;
+      w.height = real_at(*c, "height");
+      w.period = real_at(*c, "period");
+      w.depth = optional_real<double>(*c, "depth");
+      w.phase = real_at(*c, "phase");
+      w.x0 = optional_real<double>(*c, "x0");
+      w.zone = real_at(*c, "zone");
+      w.rate = real_at(*c, "rate");
+      for (sph::WindowRelaxation r :
+           {sph::WindowRelaxation::Velocity, sph::WindowRelaxation::VelocityDensity}) {
+        if (str_at(*c, "relax") == sph::to_string(r))
+          w.relax = r;
+      }
+      for (sph::WindowEnds e :
+           {sph::WindowEnds::Pistons, sph::WindowEnds::Walls, sph::WindowEnds::Periodic}) {
+        if (str_at(*c, "ends") == sph::to_string(e))
+          w.ends = e;
+      }
+      w.start = optional_real<double>(*c, "start");
+      w.end = optional_real<double>(*c, "end");
+      w.piston_layers = static_cast<int>(int_at(*c, "piston_layers"));
+      w.line = c->line;
+      f.wave_window = w;
     } else if (tag == "output") {
       f.output.interval = optional_real<double>(*c, "interval");
       f.output.boundary_particles = str_at(*c, "particles") == "all";

@@ -242,7 +242,7 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
       RuleDef{K::OnlyWhenWord, "alpha", "viscosity", "artificial", ""},
       RuleDef{K::OnlyWhenWord, "nu", "viscosity", "laminar", ""},
       RuleDef{K::OnlyWhenWord, "verlet_euler_every", "scheme", "verlet", ""},
-      rule(K::AtLeastOneChildOf, "fluid_box", "", "the water"),
+      rule(K::AtLeastOneChildOf, "fluid_box wave_window", "", "the water"),
       rule(K::ExcludesElement, "", "buoyancy",
            "a stem in the fluid gets its buoyancy from the fluid pressure"),
       rule(K::ExcludesElement, "", "hydrodynamics",
@@ -496,6 +496,81 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
                    format_real(damping_defaults.beta)),
   };
   s.push_back(dz);
+
+  const sph::WaveWindowSceneSpec window_defaults;
+  ElementDef ww;
+  ww.name = "wave_window";
+  ww.parent = "fluid";
+  ww.doc =
+      "A wave window (docs/WAVES.md, \"Wave window\"): a short fluid domain that carries a "
+      "target wave with no paddle, ramp or beach. The window fills the inner region of the "
+      "scene's one <tank> (no <fluid_box>) with fluid under the target's surface h + eta(x, 0) "
+      "(bed at the tank's lo z), the target's velocity and its hydrostatic-plus-dynamic "
+      "pressure, so the wave is there from t = 0. At each end of the tank's inner x range a "
+      "relaxation zone of length 'zone' blends the fluid velocity towards the target's after "
+      "every step: v += (1 - exp(-rate dt w)) (u_target - v), with Jacobsen et al. (2012)'s "
+      "weight w = (exp(xi^3.5) - 1)/(e - 1), xi = 0 at the zone's inner edge, 1 at the end; no "
+      "particle is created or removed. The target: a 2nd-order (order 2) or linear (order 1) "
+      "Stokes wave, theta = k (x - x0) - omega t + phase. The ends are the tank's walls, or "
+      "periodic in x (the tank spanning a periodic domain a whole number of wavelengths long). "
+      "In 3D the domain must be periodic in y and the tank at least 6 h wide. Ursell-number and "
+      "breaking (Miche) warnings as for the <wavemaker>. Not done: a current plus a wave, "
+      "JONSWAP seas.";
+  ww.attrs = {
+      with_default(integer("order", between(1, false, 2, false),
+                           "Target wave theory: 1, linear; 2, second-order Stokes."),
+                   "2"),
+      required(real("height", "m", greater_than(0.0), "Wave height H.")),
+      required(real("period", "s", greater_than(0.0), "Wave period T.")),
+      real("depth", "m", greater_than(0.0),
+           "Still-water depth h above the tank's bed. Absent: the <fluid> h_swl."),
+      with_default(
+          real("phase", "rad", Range{}, "Phase at x0 and t = 0 (0: a crest at x0 at t = 0)."),
+          format_real(window_defaults.phase)),
+      real("x0", "m", Range{}, "Reference x of the phase. Absent: the window's centre."),
+      required(real("zone", "m", greater_than(0.0),
+                    "Length of each relaxation zone, from each end inwards (less than half the "
+                    "window).")),
+      with_default(real("rate", "1/s", at_least(0.0),
+                        "Relaxation rate at full weight (the zone's outer end)."),
+                   format_real(window_defaults.rate)),
+      with_default(word("relax",
+                        {sph::to_string(sph::WindowRelaxation::Velocity),
+                         sph::to_string(sph::WindowRelaxation::VelocityDensity)},
+                        "velocity: the zones relax the velocity; velocity_density: also the "
+                        "density, towards the target's pressure (hydrostatic plus the linear "
+                        "dynamic part)."),
+                   sph::to_string(window_defaults.relax)),
+      with_default(
+          word("ends",
+               {sph::to_string(sph::WindowEnds::Pistons), sph::to_string(sph::WindowEnds::Walls),
+                sph::to_string(sph::WindowEnds::Periodic)},
+               "pistons: a piston at each end (moving boundary particles, "
+               "'piston_layers' thick, faces at rest at start and end) moves so that "
+               "the volume flux through it is the target's linear flux, X(t) = a/(kh) "
+               "(sin theta(x, 0) - sin theta(x, t)); boundary=\"dbc\" only. walls: "
+               "the tank's end walls (fixed) close the window, whose volume then "
+               "cannot follow the wave's (docs/WAVES.md: the first harmonic at the "
+               "centre is 90 % low); periodic: the domain is periodic in x and the "
+               "window a whole number of wavelengths long (within dp)."),
+          sph::to_string(window_defaults.ends)),
+      real("start", "m", Range{},
+           "ends=\"pistons\": x of the start piston's face at rest, a multiple of dp, with "
+           "room behind it in the tank for its layers and stroke. Absent: the tank's inner lo "
+           "x (which leaves no room)."),
+      real("end", "m", Range{},
+           "ends=\"pistons\": x of the end piston's face at rest (as start). Absent: the "
+           "tank's inner hi x."),
+      with_default(integer("piston_layers", between(1, false, 20, false),
+                           "ends=\"pistons\": piston thickness in particle layers."),
+                   format_int(window_defaults.piston_layers)),
+  };
+  ww.rules = {
+      RuleDef{K::OnlyWhenWord, "start", "ends", "pistons", ""},
+      RuleDef{K::OnlyWhenWord, "end", "ends", "pistons", ""},
+      RuleDef{K::OnlyWhenWord, "piston_layers", "ends", "pistons", ""},
+  };
+  s.push_back(ww);
 }
 
 std::vector<ElementDef> build_schema() {

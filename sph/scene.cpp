@@ -21,6 +21,9 @@ namespace {
 
 constexpr Real kPi = 3.14159265358979323846;
 constexpr Real kLatticeSlack = 1e-6;  // relative tolerance of "a whole number of dp"
+// A 3D wave window at least this many smoothing lengths wide (a particle's support, 2h, and its
+// periodic image's stay apart by one support).
+constexpr Real kMinWindowWidthInH = 6.0;
 
 std::string num(double v) {
   std::ostringstream s;
@@ -88,14 +91,19 @@ class Builder {
   void add_paddle(const WavemakerSceneSpec& w);
   void make_waves(const WavemakerSceneSpec& w, Real g, Real h);
   void add_damping_zones();
+  void add_wave_window(const WaveWindowSceneSpec& w);
+  void set_window_densities(const FluidModel<D>& model);
 
   const FluidSceneSpec& spec_;
   std::optional<std::size_t> paddle_part_;
   const TankSpec* paddle_tank_ = nullptr;
   Scene<D> scene_;
   std::vector<Staged<D>> staged_;
-  std::vector<std::optional<Real>> part_surface_;  // hydrostatic surface of fluid-box parts
-  std::size_t lattice_end_ = 0;                    // staged_[0, lattice_end_) is on the lattice
+  std::vector<std::optional<Real>> part_surface_;    // hydrostatic surface of fluid-box parts
+  std::size_t lattice_end_ = 0;                      // staged_[0, lattice_end_) is on the lattice
+  std::optional<std::size_t> window_part_;           // <wave_window>'s fluid
+  std::unordered_map<std::size_t, int> part_group_;  // moving-boundary group of a part
+  Real window_depth_ = 0;                            // [m] its still-water depth
 };
 
 template <int D>
@@ -564,6 +572,8 @@ Scene<D> Builder<D>::build() {
   }
   if (spec_.wavemaker)
     add_paddle(*spec_.wavemaker);
+  if (spec_.wave_window)
+    add_wave_window(*spec_.wave_window);
   lattice_end_ = staged_.size();
   for (const BoundaryCylinderSpec& c : spec_.cylinders)
     add_cylinder(c);
@@ -578,8 +588,11 @@ Scene<D> Builder<D>::build() {
   Real z_min = 0, z_max = 0;
   bool any_fluid = false;
   for (const Staged<D>& s : staged_) {
+    const auto group = part_group_.find(s.part);
     scene_.particles.add(s.kind, s.pos, s.vel, spec_.rho0, mass,
-                         paddle_part_ && s.part == *paddle_part_ ? scene_.paddle_group : 0);
+                         paddle_part_ && s.part == *paddle_part_ ? scene_.paddle_group
+                         : group != part_group_.end()            ? group->second
+                                                                 : 0);
     ++scene_.parts[s.part].particles;
     if (is_fluid(s.kind)) {
       const Real z = s.pos[D - 1];
@@ -592,7 +605,7 @@ Scene<D> Builder<D>::build() {
     fail(spec_.line, fluid_tag,
          "the scene has no fluid particles; allowed: at least one <fluid_box> with particles");
   }
-  opt.h_swl = spec_.h_swl ? *spec_.h_swl : (z_max - z_min + dp);
+  opt.h_swl = spec_.h_swl ? *spec_.h_swl : window_part_ ? window_depth_ : (z_max - z_min + dp);
   scene_.model = [&] {
     try {
       return make_fluid_model(opt);
@@ -602,6 +615,8 @@ Scene<D> Builder<D>::build() {
   }();
   const FluidModel<D>& model = scene_.model;
   set_densities(model);
+  if (window_part_)
+    set_window_densities(model);
   if (spec_.boundary == BoundaryMethod::Mdbc)
     assign_mdbc_ghosts(model.h);
   if (spec_.wavemaker)
@@ -629,6 +644,220 @@ Scene<D> Builder<D>::build() {
     scene_.gauges.push_back(gs);
   }
   return std::move(scene_);
+}
+
+// The wave window (sph/wave_window.hpp): the fluid of the scene's one tank under the target
+// wave's surface at t = 0, with the target's velocity; the target and the relaxation zones.
+template <int D>
+void Builder<D>::add_wave_window(const WaveWindowSceneSpec& w) {
+  const std::string where = "<wave_window>";
+  const Real dp = spec_.dp;
+  const Real g = spec_.gravity.norm();
+  if (!(g > 0)) {
+    fail(w.line, where,
+         "a wave window needs gravity, and the case has none; allowed: a <gravity> element, "
+         "e.g. acceleration=\"0 0 -9.81\"");
+  }
+  if (spec_.wavemaker) {
+    fail(w.line, where,
+         "the window carries its wave without a paddle, and the scene has a <wavemaker> (line " +
+             std::to_string(spec_.wavemaker->line) +
+             "); allowed: a <wave_window> or a <wavemaker>, not both");
+  }
+  if (spec_.tanks.size() != 1) {
+    fail(w.line, where,
+         "the window fills the inner region of the scene's one <tank>, and the scene has " +
+             std::to_string(spec_.tanks.size()) + "; allowed: exactly one <tank>");
+  }
+  if (!spec_.fluid_boxes.empty()) {
+    fail(w.line, where,
+         "the window makes its own fluid, and the scene has a <fluid_box> (line " +
+             std::to_string(spec_.fluid_boxes.front().line) +
+             "); allowed: no <fluid_box> with a <wave_window>");
+  }
+  const TankSpec& t = spec_.tanks.front();
+  const std::string tank_where = "the <tank> at line " + std::to_string(t.line);
+  if (!w.depth && !spec_.h_swl) {
+    fail(w.line, where,
+         "missing attribute 'depth' [m], and the <fluid> has no h_swl to take it from; "
+         "allowed: depth > 0, or h_swl on <fluid>");
+  }
+  const Real depth = w.depth ? *w.depth : *spec_.h_swl;
+  const bool pistons = w.ends == WindowEnds::Pistons;
+  if (!pistons && (w.start || w.end)) {
+    fail(w.line, where,
+         std::string("attribute '") + (w.start ? "start" : "end") + "' is given with ends=\"" +
+             to_string(w.ends) + "\": the window is then the inner x range of " + tank_where +
+             "; allowed: start and end only with ends=\"pistons\"");
+  }
+  if (pistons && spec_.boundary == BoundaryMethod::Mdbc) {
+    fail(w.line, where,
+         "ends=\"pistons\" with boundary=\"mdbc\": the ghost nodes of the pistons and of the "
+         "bed they slide over are not done; allowed: boundary=\"dbc\" on <fluid>, or "
+         "ends=\"walls\" / \"periodic\"");
+  }
+  const Real start = w.start ? *w.start : t.lo.x(), end = w.end ? *w.end : t.hi.x();
+  const Real bed = t.lo.z();
+  const Real length = end - start;
+  if (!(start < end)) {
+    fail(w.line, where,
+         "attribute 'start' = " + num(start) + " m is not below 'end' = " + num(end) +
+             " m; allowed: start < end");
+  }
+  if (!(2 * w.zone < length)) {
+    fail(w.line, where,
+         "attribute 'zone' = " + num(w.zone) + " m: the two relaxation zones (" + num(2 * w.zone) +
+             " m) do not fit in the window's fluid length " + num(length) +
+             " m (the inner x range [" + num(start) + ", " + num(end) + "] m of " + tank_where +
+             "); allowed: zone < " + num(0.5 * length) + " m, or a longer tank");
+  }
+  std::optional<hydro::StokesWave> stokes;
+  try {
+    stokes.emplace(w.height, w.period, depth, g, w.x0 ? *w.x0 : 0.5 * (start + end), w.phase);
+  } catch (const std::invalid_argument& e) {
+    fail(w.line, where, e.what());
+  }
+  const WindowWave wave(*stokes, w.order);
+  scene_.wave_warnings = hydro::wave_validity_warnings(w.height, w.period, depth, g);
+  // The highest crest over one wavelength at t = 0.
+  Real crest = 0;
+  const int samples = 256;
+  for (int k = 0; k < samples; ++k)
+    crest = std::max(crest, static_cast<Real>(wave.eta(stokes->wavelength() * k / samples, 0.0)));
+  if (bed + depth + crest > t.hi.z()) {
+    fail(w.line, where,
+         "the wave's crest reaches z = " + num(bed + depth + crest) + " m, above the walls of " +
+             tank_where + " (top " + num(t.hi.z()) + " m); allowed: a tank whose hi z is at " +
+             "least bed + depth + crest");
+  }
+  const bool periodic_x = scene_.domain.periodic[0];
+  if (w.ends == WindowEnds::Walls && periodic_x) {
+    fail(w.line, where,
+         "ends=\"walls\" but the <domain> (line " + std::to_string(spec_.domain_line) +
+             ") is periodic in x; allowed: ends=\"periodic\", or a domain not periodic in x");
+  }
+  if (w.ends == WindowEnds::Periodic) {
+    if (!periodic_x) {
+      fail(w.line, where,
+           "ends=\"periodic\" but the <domain> (line " + std::to_string(spec_.domain_line) +
+               ") is not periodic in x; allowed: periodic=\"x\" or \"xy\" on the domain, or "
+               "ends=\"walls\"");
+    }
+    const Real domain_length = scene_.domain.hi[0] - scene_.domain.lo[0];
+    if (std::abs(domain_length - length) > 0.5 * dp) {
+      fail(w.line, where,
+           "ends=\"periodic\": the inner x range of " + tank_where + " (" + num(length) +
+               " m) is not the <domain>'s periodic length " + num(domain_length) +
+               " m; allowed: the tank spanning the domain along x");
+    }
+    const Real lambda = stokes->wavelength();
+    const Real waves = std::max(Real(1), std::round(length / lambda));
+    if (std::abs(length - waves * lambda) > dp) {
+      fail(w.line, where,
+           "ends=\"periodic\": the window's length " + num(length) + " m is not a whole " +
+               "number of wavelengths (lambda = " + num(lambda) + " m); allowed: length " +
+               "within dp = " + num(dp) + " m of n lambda, e.g. " + num(waves * lambda) + " m");
+    }
+  }
+  if constexpr (D == 3) {
+    if (!scene_.domain.periodic[1]) {
+      fail(w.line, where,
+           "a 3D window has periodic sides in y, and the <domain> (line " +
+               std::to_string(spec_.domain_line) +
+               ") is not periodic in y; allowed: periodic=\"y\" or \"xy\"");
+    }
+    const Real h = spec_.coefh * std::sqrt(Real(D)) * dp;
+    const Real width = t.hi.y() - t.lo.y();
+    if (width < kMinWindowWidthInH * h * (1 - kLatticeSlack)) {
+      fail(w.line, where,
+           "the window's width (the y extent of " + tank_where + ") is " + num(width) +
+               " m, under " + num(kMinWindowWidthInH) + " h = " + num(kMinWindowWidthInH * h) +
+               " m (h = coefh sqrt(3) dp): a particle would see its own periodic image "
+               "within a few kernel supports; allowed: width >= " +
+               num(kMinWindowWidthInH * h) + " m");
+    }
+  }
+  if (pistons) {
+    const Real thick = w.piston_layers * dp;
+    for (int side = 0; side < 2; ++side) {
+      const Real face = side == 0 ? start : end;
+      auto motion = std::make_shared<WindowPistonMotion>(wave, face);
+      const Real s0 = std::sin(stokes->phase(face, 0.0)), amp = motion->amplitude();
+      const Real back = side == 0 ? face - thick + amp * (s0 - 1) : face + thick + amp * (s0 + 1);
+      const Real wall = side == 0 ? t.lo.x() : t.hi.x();
+      if (side == 0 ? back < wall : back > wall) {
+        const char* attr = side == 0 ? "start" : "end";
+        fail(w.line, where,
+             std::string("attribute '") + attr + "' = " + num(face) + " m: the piston's back " +
+                 "face travels to " + num(back) + " m (" + std::to_string(w.piston_layers) +
+                 " layers of dp and a stroke of +-" + num(amp) + " m), beyond the inner " +
+                 "wall of " + tank_where + " at " + num(wall) + " m; allowed: " + attr +
+                 (side == 0 ? " >= " : " <= ") + num(face + wall - back) + " m, or a longer tank");
+      }
+      if (face / dp - std::round(face / dp) > kLatticeSlack * std::max(Real(1), face / dp) ||
+          std::round(face / dp) - face / dp > kLatticeSlack * std::max(Real(1), face / dp)) {
+        fail(w.line, where,
+             std::string("attribute '") + (side == 0 ? "start" : "end") + "' = " + num(face) +
+                 " m is not a whole number of dp = " + num(dp) +
+                 " m; allowed: a multiple of dp (the piston's face on the lattice)");
+      }
+      const std::size_t piston_part =
+          add_part("wave_window", side == 0 ? "piston at start" : "piston at end", w.line,
+                   ParticleKind::MovingBoundary);
+      const int group = kWindowPistonGroups[side];
+      part_group_[piston_part] = group;
+      Eigen::Vector3d lo = t.lo, hi = t.hi;
+      lo.x() = side == 0 ? face - thick : face;
+      hi.x() = side == 0 ? face : face + thick;
+      ParticleSet<D> pp;
+      add_box<D>(pp, ParticleKind::MovingBoundary, {to_solver<D>(lo), to_solver<D>(hi)}, dp,
+                 spec_.rho0, group);
+      stage(pp, piston_part, Vec<D>::Zero());
+      scene_.window_pistons.push_back({side == 0 ? "start" : "end", group, motion});
+    }
+  }
+  // The fluid: lattice points between start and end under eta(x, 0).
+  const std::size_t part = add_part("wave_window", "", w.line, ParticleKind::Fluid);
+  window_part_ = part;
+  window_depth_ = depth;
+  Eigen::Vector3d hi = t.hi;
+  hi.z() = bed + depth + crest + dp;
+  ParticleSet<D> p;
+  add_box<D>(p, ParticleKind::Fluid, {to_solver<D>(t.lo), to_solver<D>(hi)}, dp, spec_.rho0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Real x = p.pos[i][0], z = p.pos[i][D - 1] - bed;
+    if (x <= start || x >= end || z >= depth + wave.eta(x, 0.0))
+      continue;
+    Vec<D> v = Vec<D>::Zero();
+    v[0] = static_cast<Real>(wave.u(x, z, 0.0));
+    v[D - 1] = static_cast<Real>(wave.w(x, z, 0.0));
+    staged_.push_back({ParticleKind::Fluid, p.pos[i], v, part});
+  }
+  part_surface_[part] = bed + depth;  // the walls near it: hydrostatic to the still level
+  scene_.window_wave = wave;
+  RelaxationZonesSpec rz;
+  rz.start = start;
+  rz.end = end;
+  rz.zone = w.zone;
+  rz.rate = w.rate;
+  rz.density = w.relax == WindowRelaxation::VelocityDensity;
+  rz.periodic = w.ends == WindowEnds::Periodic;
+  rz.bed = bed;
+  scene_.relaxation_zones = rz;
+}
+
+// The window's fluid takes the target's hydrostatic-plus-dynamic pressure at t = 0.
+template <int D>
+void Builder<D>::set_window_densities(const FluidModel<D>& model) {
+  ParticleSet<D>& p = scene_.particles;
+  const Real g = model.opt.gravity.norm(), bed = scene_.relaxation_zones->bed;
+  const WindowWave& wave = *scene_.window_wave;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (staged_[i].part != *window_part_)
+      continue;
+    const Real pressure = wave.pressure(p.pos[i][0], p.pos[i][D - 1] - bed, 0.0, model.opt.rho0, g);
+    p.rho[i] = model.eos.density(pressure);
+  }
 }
 
 // mDBC ghost offsets of every boundary particle from one solid: the union of the tanks' walls,
@@ -735,6 +964,22 @@ void Builder<D>::follow_paddle_with_wall_ghosts(Real h) {
 }
 
 }  // namespace
+
+const char* to_string(WindowEnds e) {
+  switch (e) {
+    case WindowEnds::Walls:
+      return "walls";
+    case WindowEnds::Periodic:
+      return "periodic";
+    case WindowEnds::Pistons:
+      return "pistons";
+  }
+  return "";
+}
+
+const char* to_string(WindowRelaxation r) {
+  return r == WindowRelaxation::VelocityDensity ? "velocity_density" : "velocity";
+}
 
 template <int D>
 Vec<D> to_solver(const Eigen::Vector3d& x) {

@@ -20,6 +20,7 @@
 #include "sph/model.hpp"
 #include "sph/neighbour_grid.hpp"
 #include "sph/particles.hpp"
+#include "sph/wave_window.hpp"
 #include "sph/wavemaker_driver.hpp"
 
 namespace kelp::sph {
@@ -111,6 +112,32 @@ struct DampingZoneSceneSpec {
   int line = 0;
 };
 
+// A wave window (<wave_window>, docs/WAVES.md "Wave window"): fluid under the target wave's
+// surface eta(x, t0 = 0) filling the inner region of the scene's one <tank>, with its velocity
+// and pressure, and a relaxation zone of `zone` at each end of the tank's inner x range.
+enum class WindowEnds { Walls, Periodic, Pistons };
+enum class WindowRelaxation { Velocity, VelocityDensity };
+// The case-file words of the options (casefile/schema.cpp lists them from here).
+const char* to_string(WindowEnds e);
+const char* to_string(WindowRelaxation r);
+struct WaveWindowSceneSpec {
+  WindowWaveOrder order = WindowWaveOrder::Second;
+  double height = 0.0;          // [m]
+  double period = 0.0;          // [s]
+  std::optional<double> depth;  // [m] absent: the <fluid> h_swl
+  double phase = 0.0;           // [rad] theta = k (x - x0) - omega t + phase
+  std::optional<double> x0;     // [m] absent: the window's centre
+  // [m] the window's fluid x range (ends="pistons": the pistons' faces at rest); absent: the
+  // tank's inner x range.
+  std::optional<double> start, end;
+  int piston_layers = 3;
+  double zone = 0.0;                         // [m] length of each relaxation zone
+  double rate = RelaxationZonesSpec{}.rate;  // [1/s]
+  WindowRelaxation relax = WindowRelaxation::Velocity;
+  WindowEnds ends = WindowEnds::Pistons;
+  int line = 0;
+};
+
 struct FluidSceneSpec {
   std::string file;  // case file, for messages
   int line = 0;      // of <fluid>
@@ -150,6 +177,7 @@ struct FluidSceneSpec {
   FluidOutputSpec output;
   std::optional<WavemakerSceneSpec> wavemaker;
   std::vector<DampingZoneSceneSpec> damping_zones;
+  std::optional<WaveWindowSceneSpec> wave_window;
 };
 
 // A scene-building error: "FILE:LINE: <element>: what; allowed: ...".
@@ -188,7 +216,21 @@ struct Scene {
   std::optional<PaddleWallGhosts<D>> paddle_wall_ghosts;
   std::vector<std::string> wave_warnings;
   std::vector<DampingZoneSpec> damping_zones;
+  // <wave_window>: its target wave and relaxation zones (RelaxationZones<D> after every step).
+  std::optional<WindowWave> window_wave;
+  std::optional<RelaxationZonesSpec> relaxation_zones;
+  // ends="pistons": the two pistons (MovingBoundary groups kWindowPistonGroups), driven by
+  // PistonWavemakerDriver.
+  struct WindowPiston {
+    std::string side;  // "start" or "end"
+    int group = 0;
+    std::shared_ptr<const WindowPistonMotion> motion;
+  };
+  std::vector<WindowPiston> window_pistons;
 };
+
+// Particle groups of a wave window's pistons (start, end); the wavemaker's paddle is group 1.
+constexpr int kWindowPistonGroups[2] = {2, 3};
 
 // World (x, y, z) -> solver coordinates: 3D unchanged, 2D (x, z).
 template <int D>

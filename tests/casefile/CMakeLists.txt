@@ -8,6 +8,7 @@ add_executable(test_casefile
   test_fluid.cpp
   test_coupled_stem.cpp
   test_wavemaker_xml.cpp
+  test_wave_window_xml.cpp
 )
 target_link_libraries(test_casefile PRIVATE kelp_casefile kelp_coupling kelp_warnings GTest::gtest_main)
 target_compile_definitions(test_casefile PRIVATE
