@@ -74,6 +74,34 @@ void print_scene_extras(const casefile::CaseSpec& spec, const sph::Scene<D>& sce
     for (const std::string& warning : scene.wave_warnings)
       out << "  warning: <wavemaker>: " << warning << "\n";
   }
+  if (fs.wave_window && scene.window_wave) {
+    const sph::WaveWindowSceneSpec& w = *fs.wave_window;
+    const sph::RelaxationZonesSpec& z = *scene.relaxation_zones;
+    const hydro::StokesWave& t = scene.window_wave->stokes();
+    const double h = t.depth();
+    out << std::setprecision(5) << "  wave window: fluid x from " << z.start << " to " << z.end
+        << " m (" << z.end - z.start << " m = " << (z.end - z.start) / t.wavelength()
+        << " lambda), ends " << sph::to_string(w.ends) << ", relaxation zones " << z.zone
+        << " m at each end (rate " << z.rate << " 1/s, "
+        << (z.density ? "velocity and density" : "velocity") << "), free interior "
+        << z.end - z.start - 2 * z.zone << " m\n";
+    for (const auto& piston : scene.window_pistons) {
+      out << "    piston at " << piston.side << " (group " << piston.group << "): stroke +-"
+          << piston.motion->amplitude() << " m about its start, X(0) = 0 -> piston_" << piston.side
+          << ".csv\n";
+    }
+    out << "    target wave H = " << t.height() << " m, T = " << t.period() << " s, h = " << h
+        << " m, "
+        << (scene.window_wave->order() == sph::WindowWaveOrder::Second ? "2nd-order Stokes"
+                                                                       : "linear")
+        << ", phase " << w.phase << " rad\n";
+    out << "    k = " << t.k() << " 1/m, lambda = " << t.wavelength() << " m, kh = " << t.k() * h
+        << ", H/lambda = " << t.steepness() << ", Ursell HL^2/h^3 = " << t.ursell() << "\n";
+    out << "    resolution: H/dp = " << t.height() / dp << ", h/dp = " << h / dp
+        << ", lambda/dp = " << t.wavelength() / dp << "\n";
+    for (const std::string& warning : scene.wave_warnings)
+      out << "  warning: <wave_window>: " << warning << "\n";
+  }
   for (const sph::DampingZoneSpec& z : scene.damping_zones) {
     out << std::setprecision(5) << "  damping zone: x from " << z.start << " m to " << z.end
         << " m, beta = " << z.beta << " 1/s\n";

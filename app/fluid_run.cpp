@@ -21,6 +21,7 @@
 #include "sph/gauges.hpp"
 #include "sph/guards.hpp"
 #include "sph/simulation.hpp"
+#include "sph/wave_window.hpp"
 #include "sph/wavemaker_driver.hpp"
 
 namespace kelp::app {
@@ -28,6 +29,7 @@ namespace kelp::app {
 namespace {
 
 constexpr double kMiB = 1024.0 * 1024.0;
+constexpr double kPistonRecordInterval = 0.01;  // [s] piston_<side>.csv of a wave window
 
 // The written particles (all, or fluid only) in id order, and the snapshot of a state.
 template <int D>
@@ -162,6 +164,16 @@ class FluidScene : public RunScene {
     }
     for (const sph::DampingZoneSpec& z : scene.damping_zones)
       sim_->add_modifier(std::make_shared<sph::DampingZone<D>>(z));
+    for (const auto& w : scene.window_pistons) {
+      window_pistons_.push_back({w.side, std::make_shared<sph::PistonWavemakerDriver<D>>(
+                                             w.group, w.motion, kPistonRecordInterval)});
+      sim_->add_driver(window_pistons_.back().driver);
+    }
+    if (scene.relaxation_zones) {
+      sim_->add_modifier(std::make_shared<sph::RelaxationZones<D>>(
+          *scene.relaxation_zones, *scene.window_wave, scene.model.eos,
+          scene.model.opt.gravity.norm()));
+    }
 
     const sph::FluidModel<D>& model = sim_->model();
     frames_ = std::make_unique<FrameMaker<D>>(sim_->particles(), fs.output.boundary_particles);
@@ -208,8 +220,9 @@ class FluidScene : public RunScene {
         << " m, c0 = " << model.c0 << " m/s, end time " << spec_.run.end_time
         << " s, snapshots every " << interval() << " s, " << omp_get_max_threads()
         << " thread(s)\n";
+    const char* wave_element = fs_wave_element();
     for (const std::string& w : assembly_.scene.wave_warnings)
-      log << "kelp: warning: <wavemaker>: " << w << "\n";
+      log << "kelp: warning: " << wave_element << ": " << w << "\n";
     for (const CaseStem& c : assembly_.stems) {
       log << "  stem '" << c.stem.name << "' coupled: " << c.parts.geometry.particles.size()
           << " particles (envelope " << c.parts.geometry.diameter << " m, section "
@@ -219,6 +232,10 @@ class FluidScene : public RunScene {
     for (const std::string& w : coupled_stem_warnings(spec_))
       log << "kelp: warning: " << w << "\n";
     log << std::flush;
+  }
+
+  const char* fs_wave_element() const {
+    return spec_.fluid->wave_window ? "<wave_window>" : "<wavemaker>";
   }
 
   double interval() const {
@@ -294,6 +311,13 @@ class FluidScene : public RunScene {
         throw io::OutputError(e.what());
       }
     }
+    for (const WindowPistonDriver& w : window_pistons_) {
+      try {
+        w.driver->write_csv(options_.output_dir + "/piston_" + w.side + ".csv");
+      } catch (const std::runtime_error& e) {
+        throw io::OutputError(e.what());
+      }
+    }
     output_->set_status(status);
     output_->close();
     if (stem_output_) {
@@ -340,6 +364,8 @@ class FluidScene : public RunScene {
       log << ", gauge_" << g.name << ".csv";
     if (paddle_)
       log << ", paddle.csv";
+    for (const WindowPistonDriver& w : window_pistons_)
+      log << ", piston_" << w.side << ".csv";
     if (!assembly_.stems.empty())
       log << ", results.h5, results.xmf";
     for (const CaseStem& c : assembly_.stems)
@@ -361,6 +387,11 @@ class FluidScene : public RunScene {
   FluidAssembly<D> assembly_;
   std::unique_ptr<sph::Simulation<D>> sim_;
   std::shared_ptr<sph::PistonWavemakerDriver<D>> paddle_;
+  struct WindowPistonDriver {
+    std::string side;
+    std::shared_ptr<sph::PistonWavemakerDriver<D>> driver;
+  };
+  std::vector<WindowPistonDriver> window_pistons_;  // <wave_window ends="pistons">
   std::unique_ptr<FrameMaker<D>> frames_;
   std::unique_ptr<io::SphOutput> output_;
   std::unique_ptr<sph::GaugeRecorder<D>> gauges_;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "casefile/parser.hpp"
+#include "casefile/schema.hpp"
 
 namespace kelp::app {
 
@@ -63,6 +64,19 @@ std::vector<CaseStem> attach_case_stems(const casefile::CaseSpec& spec, sph::Sce
   for (std::size_t k = 0; k < spec.stems.size(); ++k) {
     const casefile::StemCaseSpec& stem = spec.stems[k];
     const std::string where = coupling_where(spec, stem);
+    if (scene.relaxation_zones) {  // a wave window: the stem stands in its free interior
+      const sph::RelaxationZonesSpec& z = *scene.relaxation_zones;
+      const double lo = z.start + z.zone, hi = z.end - z.zone, x = stem.rod.base.x();
+      if (x < lo || x > hi) {
+        throw casefile::CaseError(
+            spec.file + ":" + std::to_string(stem.line) + ": <stem name=\"" + stem.rod.name +
+            "\">: attribute 'base' has x = " + casefile::format_real(x) +
+            " m, outside the wave window's free interior [" + casefile::format_real(lo) + ", " +
+            casefile::format_real(hi) + "] m (the <wave_window> at line " +
+            std::to_string(spec.fluid->wave_window->line) +
+            " without its relaxation zones); allowed: a base x in that range");
+      }
+    }
     CaseStem c;
     coupling::StemToAttach a;
     a.options = coupling_options(stem.coupling);

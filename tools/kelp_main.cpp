@@ -30,7 +30,7 @@ const char* kUsage =
     "  kelp check CASE.xml [--set KEY=VALUE ...]\n"
     "  kelp info CASE.xml [--set KEY=VALUE ...]   fluid scene: particles, h, c0, dt, memory\n"
     "  kelp waves CASE.xml RUN_DIR [--set KEY=VALUE ...] [--waves N] [--pair GAUGE,GAUGE]\n"
-    "                         a flume run's gauges against the target Stokes wave\n"
+    "                         a flume or wave-window run's gauges against the target wave\n"
     "  kelp format            print the case-file format reference (Markdown)\n"
     "  kelp --help | --version\n"
     "--set overrides any case value, e.g. --set stem.segments=40 --set fluid.dp=0.005\n"
@@ -42,6 +42,7 @@ struct Args {
   std::string command, case_file, out_dir, run_dir;
   std::vector<std::string> overrides;
   kelp::app::WaveReportOptions waves;
+  bool waves_given = false;  // --waves on the command line
   bool quiet = false;
   int threads = 0;  // 0: OMP_NUM_THREADS decides
 };
@@ -84,6 +85,7 @@ bool parse_args(int argc, char** argv, Args& a, std::string& error) {
       if (error.empty() && (v.empty() || *end != '\0' || n < 1 || n > 10000))
         error = "--waves needs a whole number >= 1, got '" + v + "'";
       a.waves.waves = static_cast<int>(n);
+      a.waves_given = true;
     } else if (arg == "--pair") {
       const std::string v = value("--pair");
       const auto comma = v.find(',');
@@ -163,8 +165,16 @@ int main(int argc, char** argv) {
       return kExitUsage;
     }
     try {
-      kelp::app::print_wave_report(kelp::app::analyse_wave_run(spec, args.run_dir, args.waves),
-                                   std::cout);
+      if (spec.fluid && spec.fluid->wave_window) {
+        kelp::app::WindowReportOptions o;
+        if (args.waves_given)
+          o.waves = args.waves.waves;
+        kelp::app::print_window_report(kelp::app::analyse_window_run(spec, args.run_dir, o),
+                                       std::cout);
+      } else {
+        kelp::app::print_wave_report(kelp::app::analyse_wave_run(spec, args.run_dir, args.waves),
+                                     std::cout);
+      }
     } catch (const kelp::casefile::CaseError& e) {
       std::cerr << "kelp: error: " << e.what() << "\n";
       return kExitCase;

@@ -13,7 +13,9 @@
 #include <stdexcept>
 
 #include "casefile/parser.hpp"
+#include "casefile/schema.hpp"
 #include "hydro/wave_analysis.hpp"
+#include "sph/wave_window.hpp"
 
 namespace kelp::app {
 
@@ -298,6 +300,88 @@ void print_wave_report(const WaveReport& r, std::ostream& out) {
         << " m = " << f.spacing / w.wavelength() << " L apart): incident " << f.incident << " m ("
         << percent(2.0 * f.incident, w.height()) << " in height), reflected " << f.reflected
         << " m, Kr " << f.coefficient() << "\n";
+  }
+  for (const std::string& n : r.notes)
+    out << "note: " << n << "\n";
+}
+
+WindowReport analyse_window_run(const casefile::CaseSpec& spec, const std::string& run_dir,
+                                const WindowReportOptions& options) {
+  const std::string where = spec.file + ": ";
+  if (!spec.fluid || !spec.fluid->wave_window)
+    throw casefile::CaseError(where + "no <wave_window>: nothing to compare with");
+  const sph::FluidSceneSpec& f = *spec.fluid;
+  const sph::WaveWindowSceneSpec& w = *f.wave_window;
+  if (options.waves < 1)
+    throw std::invalid_argument("kelp waves: --waves must be >= 1");
+  if (f.tanks.size() != 1)
+    throw casefile::CaseError(where + "a <wave_window> needs exactly one <tank>");
+  const sph::TankSpec& tank = f.tanks.front();
+  const double g = spec.gravity ? spec.gravity->acceleration.norm() : hydro::kStandardGravity;
+  const double depth = w.depth ? *w.depth : (f.h_swl ? *f.h_swl : 0.0);
+  const double bed = tank.lo.z(), still = bed + depth;
+  const double x0 = w.x0 ? *w.x0 : 0.5 * (tank.lo.x() + tank.hi.x());
+  const sph::WindowWave wave(hydro::StokesWave(w.height, w.period, depth, g, x0, w.phase), w.order);
+  const double T = wave.stokes().period();
+  WindowReport r{wave.stokes(),
+                 w.order == sph::WindowWaveOrder::Second ? "2nd-order Stokes" : "linear",
+                 options.skip_periods * T,
+                 (options.skip_periods + options.waves) * T,
+                 {},
+                 {}};
+  for (const sph::GaugeSceneSpec& gs : f.gauges) {
+    const bool elevation = gs.quantity == sph::GaugeQuantity::Elevation;
+    if (!elevation && gs.quantity != sph::GaugeQuantity::Velocity)
+      continue;
+    Series s =
+        read_gauge_column(gauge_file(run_dir, gs.name), elevation ? "surface_z_m" : "vx_m_s");
+    WindowGaugeResult res;
+    res.gauge = gs.name;
+    res.elevation = elevation;
+    res.x = gs.point.x();
+    res.z = gs.point.z() - bed;
+    std::vector<double> target(s.t.size());
+    for (std::size_t i = 0; i < s.t.size(); ++i) {
+      if (elevation)
+        s.value[i] -= still;
+      target[i] = elevation ? wave.eta(res.x, s.t[i]) : wave.u(res.x, res.z, s.t[i]);
+    }
+    if (s.t.empty() || s.t.back() < r.t1 - 1e-9) {
+      r.notes.push_back("gauge " + gs.name + ": the record ends at " +
+                        (s.t.empty() ? std::string("0") : casefile::format_real(s.t.back())) +
+                        " s, before the window's end " + casefile::format_real(r.t1) + " s");
+    } else {
+      res.periods = options.waves;
+      res.fit = hydro::compare_harmonics(s.t, s.value, target, wave.stokes().omega(), r.t0, r.t1);
+    }
+    r.gauges.push_back(res);
+  }
+  return r;
+}
+
+void print_window_report(const WindowReport& r, std::ostream& out) {
+  const hydro::StokesWave& w = r.target;
+  out << std::setprecision(4) << "target: " << r.order << " H = " << w.height()
+      << " m, T = " << w.period() << " s, h = " << w.depth() << " m: L = " << w.wavelength()
+      << " m; fitted over t = " << r.t0 << " .. " << r.t1 << " s (" << (r.t1 - r.t0) / w.period()
+      << " periods)\n";
+  for (const WindowGaugeResult& g : r.gauges) {
+    out << "  " << std::left << std::setw(16) << g.gauge << std::right << " x " << g.x << " m";
+    if (!g.elevation)
+      out << ", z " << g.z << " m";
+    out << ": ";
+    if (g.periods == 0) {
+      out << "record too short\n";
+      continue;
+    }
+    const hydro::HarmonicComparison& c = g.fit;
+    const char* unit = g.elevation ? " m" : " m/s";
+    out << (g.elevation ? "eta1 " : "u1 ") << c.amplitude1 << unit << " ("
+        << percent(c.amplitude1, c.target1) << " of " << c.target1 << unit << "), phase "
+        << std::showpos << std::fixed << std::setprecision(2) << c.phase1_deg << std::noshowpos
+        << std::defaultfloat << std::setprecision(4) << " deg; 2nd harmonic " << c.amplitude2
+        << unit << " (target " << c.target2 << unit << ", " << percent(c.amplitude2, c.target2)
+        << "); mean " << c.mean << unit << ", drift " << c.mean_drift << unit << "\n";
   }
   for (const std::string& n : r.notes)
     out << "note: " << n << "\n";

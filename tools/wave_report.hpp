@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "casefile/case_spec.hpp"
+#include "hydro/wave_analysis.hpp"
 #include "hydro/wave_theory.hpp"
 
 namespace kelp::app {
@@ -66,5 +67,31 @@ WaveReport analyse_wave_run(const casefile::CaseSpec& spec, const std::string& r
                             const WaveReportOptions& options);
 // The report as a table: measured, target and error for each figure.
 void print_wave_report(const WaveReport& report, std::ostream& out);
+
+// `kelp waves` on a wave-window run (<wave_window>, docs/WAVES.md "Wave window"): every gauge
+// against the target wave sampled at the gauge's own times, over `waves` periods from
+// `skip_periods` after t = 0 (the window starts from the wave's field, no ramp to wait for):
+// first-harmonic amplitude and phase, second harmonic, mean level and its drift.
+struct WindowGaugeResult {
+  std::string gauge;
+  bool elevation = true;  // false: horizontal velocity u
+  double x = 0, z = 0;    // [m]; z above the bed (velocity)
+  int periods = 0;        // periods fitted (0: the record is too short)
+  hydro::HarmonicComparison fit;
+};
+struct WindowReport {
+  hydro::StokesWave target;
+  std::string order;  // "2nd-order Stokes" or "linear"
+  double t0 = 0, t1 = 0;
+  std::vector<WindowGaugeResult> gauges;
+  std::vector<std::string> notes;
+};
+struct WindowReportOptions {
+  int waves = 8;            // periods fitted
+  double skip_periods = 1;  // periods skipped after t = 0
+};
+WindowReport analyse_window_run(const casefile::CaseSpec& spec, const std::string& run_dir,
+                                const WindowReportOptions& options);
+void print_window_report(const WindowReport& report, std::ostream& out);
 
 }  // namespace kelp::app
