@@ -7,9 +7,11 @@ add_executable(test_flume
   test_flume.cpp
   test_flume_mdbc_xml.cpp
   test_absorption.cpp
+  test_wave_window.cpp
 )
 target_link_libraries(test_flume PRIVATE GTest::gtest_main kelp_sph kelp_hydro kelp_casefile
-                      kelp_warnings)
+                      kelp_app kelp_warnings)
+target_compile_definitions(test_flume PRIVATE KELP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_flume TEST_FILTER "-*Validation*" PROPERTIES LABELS flume
                      ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(test_flume TEST_FILTER "*Validation*" TEST_SUFFIX _validation

@@ -1,0 +1,229 @@
+// The wave window (sph/wave_window.hpp, docs/WAVES.md "Wave window"): Jacobsen's weight, the
+// pistons' flux against the depth integral of the Stokes velocity, the initial state against
+// the target's field, the zones' relaxation rate, and runs of xmlcases/wave_window2d.xml whose
+// centre gauges are compared with 2nd-order Stokes theory computed here from hydro::StokesWave
+// (amplitude and phase of the first harmonics of eta and u, the bound second harmonic of eta,
+// the mean-level drift). The fluid's mass is constant by construction (no particle is created or
+// removed).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/fluid_run.hpp"
+#include "casefile/parser.hpp"
+#include "hydro/wave_analysis.hpp"
+#include "hydro/wave_theory.hpp"
+#include "sph/scene.hpp"
+#include "sph/wave_window.hpp"
+
+namespace kelp::sph {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kG = 9.81;        // [m/s^2] the case's gravity
+constexpr double kHeight = 0.09;   // [m] the reference wave
+constexpr double kPeriod = 1.4;    // [s]
+constexpr double kDepth = 0.35;    // [m]
+constexpr double kGaugeZ = 0.175;  // [m] the velocity gauge above the bed
+
+const std::string kCase = std::string(KELP_SOURCE_DIR) + "/xmlcases/wave_window2d.xml";
+
+TEST(WaveWindowUnits, JacobsenWeightRisesSmoothlyFromZeroToOne) {
+  EXPECT_EQ(jacobsen_weight(0.0), 0.0);
+  EXPECT_EQ(jacobsen_weight(1.0), 1.0);
+  EXPECT_EQ(jacobsen_weight(-0.5), 0.0);
+  EXPECT_EQ(jacobsen_weight(1.5), 1.0);
+  // (exp(xi^3.5) - 1) / (e - 1) at xi = 0.5: (exp(0.08839) - 1) / 1.71828.
+  EXPECT_NEAR(jacobsen_weight(0.5), (std::exp(std::pow(0.5, 3.5)) - 1) / (std::exp(1.0) - 1),
+              1e-15);
+  double last = 0;
+  for (int k = 1; k <= 100; ++k) {
+    const double w = jacobsen_weight(k / 100.0);
+    EXPECT_GT(w, last);
+    last = w;
+  }
+}
+
+// The piston's velocity times the depth is the depth integral of the linear Stokes velocity
+// (Simpson's rule over 0 <= z <= h), and its displacement is the integral of its velocity.
+TEST(WaveWindowUnits, PistonFluxIsTheTargetsLinearFlux) {
+  const hydro::StokesWave stokes(kHeight, kPeriod, kDepth, kG, 0.0, 0.3);
+  const WindowWave wave(stokes, WindowWaveOrder::Second);
+  const double face = -0.25;
+  const WindowPistonMotion piston(wave, face);
+  EXPECT_EQ(piston.displacement(0.0), 0.0);
+  for (const double t : {0.0, 0.31, 0.77, 1.2, 5.0}) {
+    const int n = 200;
+    double q = 0;
+    for (int i = 0; i <= n; ++i) {
+      const double z = kDepth * i / n;
+      const double weight = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+      q += weight * stokes.u_amplitude(z) * std::cos(stokes.phase(face, t));
+    }
+    q *= kDepth / n / 3;
+    EXPECT_NEAR(piston.velocity(t) * kDepth, q, 1e-9 * std::abs(q) + 1e-12) << "t = " << t;
+    const double dt = 1e-5;
+    EXPECT_NEAR((piston.displacement(t + dt) - piston.displacement(t - dt)) / (2 * dt),
+                piston.velocity(t), 1e-6);
+  }
+}
+
+// A particle held at full weight relaxes towards the target as exp(-rate t): after one step of
+// dt = ln 2 / rate it has half the target's velocity.
+TEST(WaveWindowUnits, ZoneRelaxesAtItsRate) {
+  const hydro::StokesWave stokes(kHeight, kPeriod, kDepth, kG);
+  const WindowWave wave(stokes, WindowWaveOrder::Linear);
+  RelaxationZonesSpec spec;
+  spec.start = -0.25;
+  spec.end = 0.25;
+  spec.zone = 0.1;
+  spec.rate = 40;
+  TaitEos eos{1000, 7, 20, 20 * 20 * 1000 / 7.0};
+  RelaxationZones<2> zones(spec, wave, eos, kG);
+  EXPECT_EQ(zones.weight(0.0), 0.0);
+  EXPECT_EQ(zones.weight(-0.25), 1.0);
+  EXPECT_EQ(zones.weight(0.25), 1.0);
+  EXPECT_NEAR(zones.weight(0.2), jacobsen_weight(0.5), 1e-12);
+  ParticleSet<2> p;
+  p.add(ParticleKind::Fluid, Vec<2>(-0.25, 0.2), Vec<2>::Zero(), 1000, 1);
+  p.add(ParticleKind::Fluid, Vec<2>(0.0, 0.2), Vec<2>::Zero(), 1000, 1);
+  const double t = 0.4, dt = std::log(2.0) / spec.rate;
+  zones.after_step(t, dt, p);
+  EXPECT_NEAR(p.vel[0][0], 0.5 * stokes.u_amplitude(0.2) * std::cos(stokes.phase(-0.25, t)), 1e-12);
+  EXPECT_EQ(p.vel[1], Vec<2>::Zero());  // outside the zones: untouched
+  EXPECT_THROW(RelaxationZones<2>({-0.25, 0.25, 0.3, 40, false, false, 0}, wave, eos, kG),
+               std::invalid_argument);
+}
+
+// The scene at t = 0: the fluid fills the window under the target's surface (its volume the
+// integral of h + eta to within the lattice's half dp per column), each particle with the
+// target's velocity and the density of the hydrostatic-plus-linear-dynamic pressure.
+TEST(WaveWindowUnits, InitialStateIsTheTargetsField) {
+  const double dp = 0.025;
+  const casefile::CaseSpec spec =
+      casefile::parse_case_file(kCase, {"fluid.dp=" + std::to_string(dp)});
+  const Scene<2> scene = build_scene<2>(*spec.fluid);
+  const hydro::StokesWave stokes(kHeight, kPeriod, kDepth, kG, 0.0, 0.0);  // x0: the centre
+  const ParticleSet<2>& p = scene.particles;
+  const double start = -0.25, end = 0.25;
+  std::size_t fluid = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != ParticleKind::Fluid)
+      continue;
+    ++fluid;
+    const double x = p.pos[i][0], z = p.pos[i][1];
+    ASSERT_GT(x, start);
+    ASSERT_LT(x, end);
+    ASSERT_LT(z, kDepth + stokes.eta(x, 0.0));
+    EXPECT_NEAR(p.vel[i][0], stokes.u(x, z, 0.0), 1e-12);
+    EXPECT_NEAR(p.vel[i][1], stokes.w(x, z, 0.0), 1e-12);
+    const double k = stokes.k();
+    const double pressure =
+        std::max(0.0, 1000 * kG *
+                          (kDepth - z +
+                           0.5 * kHeight * std::cos(stokes.phase(x, 0.0)) *
+                               std::cosh(k * std::min(z, kDepth)) / std::cosh(k * kDepth)));
+    EXPECT_NEAR(p.rho[i], scene.model.eos.density(pressure), 1e-9);
+  }
+  double volume = 0;
+  const int n = 1000;
+  for (int i = 0; i < n; ++i) {
+    const double x = start + (end - start) * (i + 0.5) / n;
+    volume += (kDepth + stokes.eta(x, 0.0)) * (end - start) / n;
+  }
+  EXPECT_NEAR(static_cast<double>(fluid) * dp * dp, volume, 0.5 * dp * (end - start));
+  ASSERT_EQ(scene.window_pistons.size(), 2u);
+}
+
+// Reads column `col` of a gauge CSV (time in column 0).
+void read_columns(const std::string& path, int col, std::vector<double>& t,
+                  std::vector<double>& v) {
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << path;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    std::vector<double> row;
+    while (std::getline(ss, cell, ','))
+      row.push_back(std::stod(cell));
+    t.push_back(row[0]);
+    v.push_back(row[static_cast<std::size_t>(col)]);
+  }
+}
+
+struct WindowRun {
+  app::RunSummary run;
+  hydro::HarmonicComparison eta, u;
+  std::size_t fluid_start = 0, fluid_end = 0;
+};
+
+// Runs the 2D window case at dp for `periods` periods and fits periods [1, periods] at the
+// centre gauges against 2nd-order Stokes.
+WindowRun run_window(const std::string& tag, double dp, int periods) {
+  WindowRun w;
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("kelp_test_wave_window" + tag)).string();
+  std::filesystem::remove_all(dir);
+  const double end_time = periods * kPeriod;
+  const casefile::CaseSpec spec = casefile::parse_case_file(
+      kCase, {"fluid.dp=" + std::to_string(dp), "run.end_time=" + std::to_string(end_time)});
+  app::RunOptions options;
+  options.output_dir = dir;
+  w.run = app::run_fluid_case(spec, options);
+  if (w.run.status != app::RunStatus::Completed)
+    return w;
+  const hydro::StokesWave stokes(kHeight, kPeriod, kDepth, kG, 0.0, 0.0);
+  std::vector<double> te, eta, tu, u;
+  read_columns(dir + "/gauge_eta_centre.csv", 1, te, eta);
+  read_columns(dir + "/gauge_u_centre_z0175.csv", 1, tu, u);
+  std::vector<double> eta_target, u_target;
+  for (std::size_t i = 0; i < te.size(); ++i) {
+    eta[i] -= kDepth;
+    eta_target.push_back(stokes.eta(0.0, te[i]));
+  }
+  for (const double t : tu)
+    u_target.push_back(stokes.u(0.0, kGaugeZ, t));
+  const double omega = 2 * kPi / kPeriod;
+  w.eta = hydro::compare_harmonics(te, eta, eta_target, omega, kPeriod, end_time);
+  w.u = hydro::compare_harmonics(tu, u, u_target, omega, kPeriod, end_time);
+  return w;
+}
+
+// dp = 0.025 m (H/dp 3.6), 4 periods, fitted over periods 2-4. Measured (docs/WAVES.md): eta1
+// -2.1 %, -0.4 deg; u1 -4.6 %, -0.4 deg; eta2 0.77 of Stokes; drift 1.6 mm. The bands are the
+// issue's phase target (3 deg) and about twice the measured amplitude errors; closed walls
+// instead of pistons give eta1 -92 %, an absent or doubled second harmonic leaves [0.5, 1.5].
+TEST(WaveWindow, TwoDimensionalWindowCarriesTheStokesWave) {
+  const WindowRun w = run_window("_coarse", 0.025, 4);
+  ASSERT_EQ(w.run.status, app::RunStatus::Completed) << w.run.diagnosis;
+  EXPECT_NEAR(w.eta.amplitude1_error(), 0.0, 0.04);
+  EXPECT_NEAR(w.eta.phase1_deg, 0.0, 3.0);
+  EXPECT_NEAR(w.u.amplitude1_error(), 0.0, 0.08);
+  EXPECT_NEAR(w.u.phase1_deg, 0.0, 3.0);
+  EXPECT_GT(w.eta.amplitude2 / w.eta.target2, 0.5);
+  EXPECT_LT(w.eta.amplitude2 / w.eta.target2, 1.5);
+  EXPECT_LT(std::abs(w.eta.mean_drift), 0.005);
+}
+
+// dp = 0.01 m (= D), 9 periods, fitted over periods 2-9: the targets, 2 % and 3 deg on
+// the first harmonics; measured values in docs/WAVES.md.
+TEST(WaveWindowValidation, TwoDimensionalWindowAtDpD) {
+  const WindowRun w = run_window("_dpD", 0.01, 9);
+  ASSERT_EQ(w.run.status, app::RunStatus::Completed) << w.run.diagnosis;
+  EXPECT_NEAR(w.eta.amplitude1_error(), 0.0, 0.02);
+  EXPECT_NEAR(w.eta.phase1_deg, 0.0, 3.0);
+  EXPECT_NEAR(w.u.amplitude1_error(), 0.0, 0.02);
+  EXPECT_NEAR(w.u.phase1_deg, 0.0, 3.0);
+  EXPECT_NEAR(w.eta.amplitude2 / w.eta.target2, 1.0, 0.10);
+  EXPECT_LT(std::abs(w.eta.mean_drift), 0.001);
+}
+
+}  // namespace
+}  // namespace kelp::sph
