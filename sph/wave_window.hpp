@@ -63,7 +63,7 @@ class WindowPistonMotion : public hydro::PaddleMotion {
 struct RelaxationZonesSpec {
   Real start = 0, end = 1;  // [m] the window's fluid x range (the end walls' inner faces)
   Real zone = 0.1;          // [m] length of each zone, measured inwards from start and end
-  Real rate = 50;           // [1/s] relaxation rate at full weight (w = 1)
+  Real rate = 500;          // [1/s] relaxation rate at full weight (w = 1)
   bool density = false;     // also relax the density towards the target's pressure
   bool periodic = false;    // ends periodic in x: the two zones meet across the seam
   Real bed = 0;             // [m] z of the bed

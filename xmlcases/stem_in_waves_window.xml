@@ -30,7 +30,7 @@
          boundary="dbc" viscosity="artificial" alpha="0.01">
     <domain lo="-0.55 0 -0.1" hi="0.55 0.16 0.7" periodic="y"/>
     <tank name="window" lo="-0.45 0 0" hi="0.45 0.16 0.55" layers="3"/>
-    <wave_window order="2" height="0.09" period="1.4" zone="0.15" rate="50"
+    <wave_window order="2" height="0.09" period="1.4" zone="0.15" rate="500"
                  relax="velocity" ends="pistons" start="-0.25" end="0.25" piston_layers="3"/>
     <output particles="fluid"/>
     <gauge name="eta_stem" quantity="elevation" point="0 0.01 0" interval="0.01"/>

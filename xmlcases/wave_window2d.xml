@@ -5,7 +5,7 @@
   no ramp, no beach: the fluid starts from the wave's own field at t = 0 (particles under
   eta(x, 0), Stokes velocity, hydrostatic plus linear dynamic pressure) and a relaxation zone
   at each end of the 0.5 m window blends the velocity towards the target (Jacobsen's weight,
-  rate 50 1/s). The window is centred on x = 0 (the stem's place in
+  rate 500 1/s). The window is centred on x = 0 (the stem's place in
   xmlcases/stem_in_waves_window.xml); gauges there: elevation, and u at z = 0.175 m.
   Fluid options as xmlcases/flume2d_regular.xml (coefh 1.2, mDBC, laminar, symplectic,
   coefsound 10). dp = 0.01 m (= D); change it with --set fluid.dp=0.005 (every coordinate is a
@@ -18,7 +18,7 @@
          boundary="dbc" viscosity="laminar" nu="1e-6">
     <domain lo="-0.55 0 -0.1" hi="0.55 0 0.7"/>
     <tank name="window" lo="-0.45 0 0" hi="0.45 0 0.55" layers="3"/>
-    <wave_window order="2" height="0.09" period="1.4" zone="0.15" rate="50"
+    <wave_window order="2" height="0.09" period="1.4" zone="0.15" rate="500"
                  relax="velocity" ends="pistons" start="-0.25" end="0.25" piston_layers="3"/>
     <output particles="fluid"/>
     <gauge name="eta_centre" quantity="elevation" point="0 0 0" interval="0.01"/>

@@ -3,7 +3,7 @@
   3D wave window (docs/WAVES.md, "Wave window"): xmlcases/wave_window2d.xml across a strip with
   periodic sides in y. Reference wave H = 0.09 m, T = 1.40 s, h = 0.35 m (2nd-order Stokes);
   fluid 0.5 m long between two pistons whose flux follows the target's, relaxation zones of
-  0.15 m at each end (Jacobsen's weight, rate 50 1/s), gauges at the centre x = 0, y = 0.075 m.
+  0.15 m at each end (Jacobsen's weight, rate 500 1/s), gauges at the centre x = 0, y = 0.075 m.
   The strip is 0.15 m wide: a window must be at least 6 h wide (6 h = 0.125 m at dp = 0.01 m,
   coefh 1.2); the lab's stem spacing, 0.048 m, needs dp <= 0.0038 m. Change the width with
   --set fluid.domain.hi=... and fluid.tank.hi=... together. dp = 0.01 m (= D); every coordinate
@@ -16,7 +16,7 @@
          boundary="dbc" viscosity="laminar" nu="1e-6">
     <domain lo="-0.55 0 -0.1" hi="0.55 0.15 0.7" periodic="y"/>
     <tank name="window" lo="-0.45 0 0" hi="0.45 0.15 0.55" layers="3"/>
-    <wave_window order="2" height="0.09" period="1.4" zone="0.15" rate="50"
+    <wave_window order="2" height="0.09" period="1.4" zone="0.15" rate="500"
                  relax="velocity" ends="pistons" start="-0.25" end="0.25" piston_layers="3"/>
     <output particles="fluid"/>
     <gauge name="eta_centre" quantity="elevation" point="0 0.075 0" interval="0.01"/>
