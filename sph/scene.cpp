@@ -794,8 +794,9 @@ void Builder<D>::add_wave_window(const WaveWindowSceneSpec& w) {
                  "wall of " + tank_where + " at " + num(wall) + " m; allowed: " + attr +
                  (side == 0 ? " >= " : " <= ") + num(face + wall - back) + " m, or a longer tank");
       }
-      if (face / dp - std::round(face / dp) > kLatticeSlack * std::max(Real(1), face / dp) ||
-          std::round(face / dp) - face / dp > kLatticeSlack * std::max(Real(1), face / dp)) {
+      const Real cells = face / dp;
+      if (std::abs(cells - std::round(cells)) >
+          kLatticeSlack * std::max(Real(1), std::abs(cells))) {
         fail(w.line, where,
              std::string("attribute '") + (side == 0 ? "start" : "end") + "' = " + num(face) +
                  " m is not a whole number of dp = " + num(dp) +

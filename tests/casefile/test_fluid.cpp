@@ -129,7 +129,7 @@ TEST(CasefileFluid, ErrorsNameLineElementAttributeAndWhatIsAllowed) {
              "scene.xml:4: <fluid>: missing required element <domain> (required, exactly once)");
   expect_has(error_of(with("    <fluid_box name=\"water\" lo=\"0 0 0\" hi=\"0.4 0 0.2\"/>\n", "")),
              "scene.xml:4: <fluid>: missing required element; allowed: at least one of "
-             "<fluid_box> inside <fluid> (the water)");
+             "<fluid_box>, <wave_window> inside <fluid> (the water)");
   expect_has(error_of(with("mode=\"dynamic\"", "mode=\"static\"")),
              "scene.xml:3: <run>: attribute 'mode' = 'static' is not possible with a <fluid> "
              "scene (line 4); allowed: mode=\"dynamic\"");
