@@ -23,6 +23,7 @@
 #include "sph/gauges.hpp"
 #include "sph/guards.hpp"
 #include "sph/simulation.hpp"
+#include "sph/wave_window.hpp"
 #include "sph/wavemaker_driver.hpp"
 
 namespace kelp::app {
@@ -30,6 +31,7 @@ namespace kelp::app {
 namespace {
 
 constexpr double kMiB = 1024.0 * 1024.0;
+constexpr double kPistonRecordInterval = 0.01;  // [s] piston_<side>.csv of a wave window
 
 // The written particles (all, or fluid only) in id order, and the snapshot of a state.
 template <int D>
@@ -217,6 +219,16 @@ class FluidScene : public RunScene {
     }
     for (const sph::DampingZoneSpec& z : scene.damping_zones)
       sim_->add_modifier(std::make_shared<sph::DampingZone<D>>(z));
+    for (const auto& w : scene.window_pistons) {
+      window_pistons_.push_back({w.side, std::make_shared<sph::PistonWavemakerDriver<D>>(
+                                             w.group, w.motion, kPistonRecordInterval)});
+      sim_->add_driver(window_pistons_.back().driver);
+    }
+    if (scene.relaxation_zones) {
+      sim_->add_modifier(std::make_shared<sph::RelaxationZones<D>>(
+          *scene.relaxation_zones, *scene.window_wave, scene.model.eos,
+          scene.model.opt.gravity.norm()));
+    }
 
     const sph::FluidModel<D>& model = sim_->model();
     frames_ = std::make_unique<FrameMaker<D>>(sim_->particles(), fs.output.boundary_particles);
@@ -261,8 +273,9 @@ class FluidScene : public RunScene {
         << " m, c0 = " << model.c0 << " m/s, end time " << spec_.run.end_time
         << " s, snapshots every " << interval() << " s, " << omp_get_max_threads()
         << " thread(s)\n";
+    const char* wave_element = fs_wave_element();
     for (const std::string& w : assembly_.scene.wave_warnings)
-      log << "kelp: warning: <wavemaker>: " << w << "\n";
+      log << "kelp: warning: " << wave_element << ": " << w << "\n";
     for (const CaseStem& c : assembly_.stems) {
       log << "  stem '" << c.stem.name << "' coupled: " << c.parts.geometry.particles.size()
           << " particles (envelope " << c.parts.geometry.diameter << " m, section "
@@ -272,6 +285,10 @@ class FluidScene : public RunScene {
     for (const std::string& w : coupled_stem_warnings(spec_))
       log << "kelp: warning: " << w << "\n";
     log << std::flush;
+  }
+
+  const char* fs_wave_element() const {
+    return spec_.fluid->wave_window ? "<wave_window>" : "<wavemaker>";
   }
 
   double interval() const {
@@ -343,6 +360,8 @@ class FluidScene : public RunScene {
       output_->write_removal_times(frames_->removal_times(*sim_));
     if (paddle_)
       write_paddle_csv(options_.output_dir + "/paddle.csv", paddle_->record());
+    for (const WindowPistonDriver& w : window_pistons_)
+      write_paddle_csv(options_.output_dir + "/piston_" + w.side + ".csv", w.driver->record());
     output_->set_status(status);
     output_->close();
     if (stem_output_) {
@@ -399,6 +418,8 @@ class FluidScene : public RunScene {
       log << ", gauge_" << g.name << ".csv";
     if (paddle_)
       log << ", paddle.csv";
+    for (const WindowPistonDriver& w : window_pistons_)
+      log << ", piston_" << w.side << ".csv";
     if (!assembly_.stems.empty())
       log << ", results.h5, results.xmf";
     for (const CaseStem& c : assembly_.stems)
@@ -428,6 +449,11 @@ class FluidScene : public RunScene {
   FluidAssembly<D> assembly_;
   std::unique_ptr<sph::Simulation<D>> sim_;
   std::shared_ptr<sph::PistonWavemakerDriver<D>> paddle_;
+  struct WindowPistonDriver {
+    std::string side;
+    std::shared_ptr<sph::PistonWavemakerDriver<D>> driver;
+  };
+  std::vector<WindowPistonDriver> window_pistons_;  // <wave_window ends="pistons">
   std::unique_ptr<FrameMaker<D>> frames_;
   std::unique_ptr<io::SphOutput> output_;
   std::unique_ptr<GaugeRecorder<D>> gauges_;

@@ -38,6 +38,8 @@ TEST(OptionWords, EveryTableRoundTrips) {
   expect_round_trip<sph::Turbulence>(2);
   expect_round_trip<sph::GaugeQuantity>(3);
   expect_round_trip<sph::WaveKind>(2);
+  expect_round_trip<sph::WindowEnds>(3);
+  expect_round_trip<sph::WindowRelaxation>(2);
   expect_round_trip<hydro::SecondOrderTheory>(2);
   expect_round_trip<hydro::MorisonParams::DragLaw>(2);
   expect_round_trip<hydro::CurrentParams::Profile>(2);
