@@ -8,10 +8,10 @@
   pistons, relaxation zones 0.15 m at each end (the stem stands 0.1 m from each zone's inner
   edge), periodic sides in y, strip 0.16 m wide (>= 6 h at dp = 0.01 m; the stem's images are
   16 D apart), stem base at (0, 0.08, 0) on a lattice corner for dp = 0.01 / 0.005 / 0.0025 m.
-  Resolution by --set:
+  Resolution by the kelp run option set:
      dp = D:   the defaults (envelope 2 dp = 0.02 m, 10 segments of 2.5 dp)
-     dp = D/2: --set fluid.dp=0.005  --set stem.coupling.envelope=0.01
-     dp = D/4: --set fluid.dp=0.0025 --set stem.coupling.envelope=0.01 --set stem.segments=20
+     dp = D/2: set fluid.dp=0.005  set stem.coupling.envelope=0.01
+     dp = D/4: set fluid.dp=0.0025 set stem.coupling.envelope=0.01 set stem.segments=20
   Gauges (interval 0.01 s) at the stem's x and y = 0.01 m, near the midpoint y = 0 between the
   stem and its periodic image: elevation, and u at z = 0.175 m. The coupled runs are not
   measured yet (docs/WAVES.md, "Wave window", what is not done).

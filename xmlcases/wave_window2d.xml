@@ -8,7 +8,7 @@
   rate 500 1/s). The window is centred on x = 0 (the stem's place in
   xmlcases/stem_in_waves_window.xml); gauges there: elevation, and u at z = 0.175 m.
   Fluid options as xmlcases/flume2d_regular.xml (coefh 1.2, mDBC, laminar, symplectic,
-  coefsound 10). dp = 0.01 m (= D); change it with --set fluid.dp=0.005 (every coordinate is a
+  coefsound 10). dp = 0.01 m (= D); change it with set fluid.dp=0.005 (every coordinate is a
   multiple of 0.005 m). Measured against the target: docs/WAVES.md, "Wave window".
 -->
 <kelp name="wave_window2d" description="2D wave window, reference wave H 0.09 m, T 1.40 s, h 0.35 m">

@@ -6,7 +6,7 @@
   0.15 m at each end (Jacobsen's weight, rate 500 1/s), gauges at the centre x = 0, y = 0.075 m.
   The strip is 0.15 m wide: a window must be at least 6 h wide (6 h = 0.125 m at dp = 0.01 m,
   coefh 1.2); the lab's stem spacing, 0.048 m, needs dp <= 0.0038 m. Change the width with
-  --set fluid.domain.hi=... and fluid.tank.hi=... together. dp = 0.01 m (= D); every coordinate
+  set fluid.domain.hi=... and fluid.tank.hi=... together. dp = 0.01 m (= D); every coordinate
   is a multiple of 0.005 m and of 0.025 m.
 -->
 <kelp name="wave_window3d" description="3D wave window, reference wave H 0.09 m, T 1.40 s, h 0.35 m, periodic in y">
