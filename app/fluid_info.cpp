@@ -62,31 +62,46 @@ void print_scene_extras(const casefile::CaseSpec& spec, const sph::Scene<D>& sce
     for (const std::string& warning : scene.wave_warnings)
       out << "  warning: <wavemaker>: " << warning << "\n";
   }
-  if (fs.wave_window && scene.window_wave) {
+  if (fs.wave_window && scene.window_target) {
     const sph::WaveWindowSceneSpec& w = *fs.wave_window;
     const sph::RelaxationZonesSpec& z = *scene.relaxation_zones;
-    const hydro::StokesWave& t = scene.window_wave->stokes();
-    const double h = t.depth();
+    const hydro::StokesWave* t = scene.window_target->stokes_wave();
+    const double h = scene.window_target->depth();
     out << std::setprecision(5) << "  wave window: fluid x from " << z.start << " to " << z.end
-        << " m (" << z.end - z.start << " m = " << (z.end - z.start) / t.wavelength()
-        << " lambda), ends " << word_of(w.ends) << ", relaxation zones " << z.zone
+        << " m (" << z.end - z.start << " m";
+    if (t)
+      out << " = " << (z.end - z.start) / t->wavelength() << " lambda";
+    out << "), ends " << word_of(w.ends) << ", relaxation zones " << z.zone
         << " m at each end (rate " << z.rate << " 1/s, "
         << (z.density ? "velocity and density" : "velocity") << "), free interior "
         << z.end - z.start - 2 * z.zone << " m\n";
     for (const auto& piston : scene.window_pistons) {
-      out << "    piston at " << piston.side << " (group " << piston.group << "): stroke +-"
-          << piston.motion->amplitude() << " m about its start, X(0) = 0 -> piston_" << piston.side
+      const auto [lowest, highest] = piston.motion->travel();
+      out << "    piston at " << piston.side << " (group " << piston.group << "): travel " << lowest
+          << " ... " << highest << " m about its start, X(0) = 0 -> piston_" << piston.side
           << ".csv\n";
     }
-    out << "    target wave H = " << t.height() << " m, T = " << t.period() << " s, h = " << h
-        << " m, "
-        << (scene.window_wave->order() == sph::WindowWaveOrder::Second ? "2nd-order Stokes"
-                                                                       : "linear")
-        << ", phase " << w.phase << " rad\n";
-    out << "    k = " << t.k() << " 1/m, lambda = " << t.wavelength() << " m, kh = " << t.k() * h
-        << ", H/lambda = " << t.steepness() << ", Ursell HL^2/h^3 = " << t.ursell() << "\n";
-    out << "    resolution: H/dp = " << t.height() / dp << ", h/dp = " << h / dp
-        << ", lambda/dp = " << t.wavelength() / dp << "\n";
+    if (t) {
+      const auto* stokes = dynamic_cast<const sph::WindowWave*>(scene.window_target.get());
+      out << "    target wave H = " << t->height() << " m, T = " << t->period() << " s, h = " << h
+          << " m, "
+          << (stokes && stokes->order() == sph::WindowWaveOrder::Second ? "2nd-order Stokes"
+                                                                        : "linear")
+          << ", phase " << w.phase << " rad\n";
+      out << "    k = " << t->k() << " 1/m, lambda = " << t->wavelength()
+          << " m, kh = " << t->k() * h << ", H/lambda = " << t->steepness()
+          << ", Ursell HL^2/h^3 = " << t->ursell() << "\n";
+      out << "    resolution: H/dp = " << t->height() / dp << ", h/dp = " << h / dp
+          << ", lambda/dp = " << t->wavelength() / dp << "\n";
+    } else if (w.record) {
+      const sph::WindowRecordSamples& r = w.record->samples();
+      out << "    target: the nesting record " << w.record_path << " (x " << r.x.front() << " ... "
+          << r.x.back() << " m in " << r.x.size() << " columns, " << r.z.size() << " levels, "
+          << r.t.size() << " samples from " << r.t.front() << " to " << r.t.back()
+          << " s; window time 0 = record time " << w.record_start << " s), h = " << h << " m\n";
+      out << "    resolution: h/dp = " << h / dp
+          << ", record spacing / dp = " << (r.x[1] - r.x[0]) / dp << "\n";
+    }
     for (const std::string& warning : scene.wave_warnings)
       out << "  warning: <wave_window>: " << warning << "\n";
   }
@@ -100,7 +115,7 @@ void print_scene_extras(const casefile::CaseSpec& spec, const sph::Scene<D>& sce
         << " 1/m, phi = " << z.solid_fraction() << ", C_D = " << z.cd << ", C_A = " << z.ca
         << ", K = C_D a/(2(1 - phi)) = " << z.drag_rate() << " 1/m\n";
   }
-  for (const std::string& w : coupled_stem_warnings(spec, scene.window_wave))
+  for (const std::string& w : coupled_stem_warnings(spec, scene.window_target.get()))
     out << "  warning: " << w << "\n";
 }
 

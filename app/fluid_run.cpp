@@ -248,7 +248,7 @@ class FluidScene : public RunScene {
     }
     if (scene.relaxation_zones) {
       sim_->add_modifier(std::make_shared<sph::RelaxationZones<D>>(
-          *scene.relaxation_zones, *scene.window_wave, scene.model.eos,
+          *scene.relaxation_zones, scene.window_target, scene.model.eos,
           scene.model.opt.gravity.norm()));
     }
 
@@ -363,7 +363,7 @@ class FluidScene : public RunScene {
           << c.parts.geometry.section_area() << " m^2), " << c.fluid_removed
           << " fluid particles carved\n";
     }
-    for (const std::string& w : coupled_stem_warnings(spec_, assembly_.scene.window_wave))
+    for (const std::string& w : coupled_stem_warnings(spec_, assembly_.scene.window_target.get()))
       log << "kelp: warning: " << w << "\n";
     log << std::flush;
   }

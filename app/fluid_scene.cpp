@@ -225,7 +225,7 @@ FluidAssembly<D> assemble_fluid(const casefile::CaseSpec& spec) {
 }
 
 std::vector<std::string> coupled_stem_warnings(const casefile::CaseSpec& spec,
-                                               const std::optional<sph::WindowWave>& window) {
+                                               const sph::WindowTarget* window) {
   std::vector<std::string> out;
   if (!spec.fluid || spec.fluid->dimension != 3)
     return out;
@@ -246,22 +246,25 @@ std::vector<std::string> coupled_stem_warnings(const casefile::CaseSpec& spec,
       out.push_back(w.str());
     }
     if (window) {
-      // The wave's horizontal velocity across the stem at t = 0 against its amplitude there.
-      const hydro::StokesWave& wave = window->stokes();
+      // The target's horizontal velocity across the stem at t = 0 against its amplitude there.
       const double x = stem.rod.base.x();
-      const double z = std::min(stem.rod.base.z() + 0.5 * stem.rod.length, wave.depth());
-      const double u0 = window->u(x, z, 0.0), amplitude = wave.u_amplitude(z);
+      const double z = std::min(stem.rod.base.z() + 0.5 * stem.rod.length, window->depth());
+      const double u0 = window->u(x, z, 0.0), amplitude = window->u_amplitude(x, z);
       if (std::abs(u0) > kMaxStartFlowFraction * amplitude) {
-        // theta(x, 0) = pi/2: the phase that puts a zero up-crossing (u = 0) at the stem.
-        const double quiet_phase = std::remainder(
-            spec.fluid->wave_window->phase + 0.5 * M_PI - wave.phase(x, 0.0), 2 * M_PI);
         std::ostringstream w;
         w << std::setprecision(4) << "<stem name=\"" << stem.rod.name << "\"> (line " << stem.line
           << ") starts at rest where the <wave_window>'s water moves at u = " << u0
           << " m/s at mid-stem (amplitude " << amplitude
           << " m/s): an impulsive start, whose fluid force in the first steps is many times the "
-             "wave's (docs/WAVES.md, \"A coupled stem in a window\"); phase=\""
-          << quiet_phase << "\" starts the wave with u = 0 at the stem";
+             "wave's (docs/WAVES.md, \"A coupled stem in a window\")";
+        if (const hydro::StokesWave* wave = window->stokes_wave()) {
+          // theta(x, 0) = pi/2: the phase that puts a zero up-crossing (u = 0) at the stem.
+          const double quiet_phase = std::remainder(
+              spec.fluid->wave_window->phase + 0.5 * M_PI - wave->phase(x, 0.0), 2 * M_PI);
+          w << "; phase=\"" << quiet_phase << "\" starts the wave with u = 0 at the stem";
+        } else {
+          w << "; a record_start where u is near 0 at the stem starts it quietly";
+        }
         out.push_back(w.str());
       }
     }

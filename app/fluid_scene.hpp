@@ -58,9 +58,9 @@ FluidAssembly<D> assemble_fluid(const casefile::CaseSpec& spec);
 
 // Warnings about the coupled stems of a 3D fluid case (printed by kelp run and kelp info):
 // segments too short for the particles, and a stem that starts at rest where a wave window's
-// wave moves the water across it (`window`: the scene's window wave, if any).
+// target moves the water across it (`window`: the scene's window target, if any).
 std::vector<std::string> coupled_stem_warnings(const casefile::CaseSpec& spec,
-                                               const std::optional<sph::WindowWave>& window);
+                                               const sph::WindowTarget* window);
 
 // Particle group of coupled stem k.
 constexpr int kStemGroupBase = 1000;

@@ -20,6 +20,7 @@
 
 #include "io/csv_table.hpp"
 #include "io/h5_handle.hpp"
+#include "io/h5_series.hpp"
 #include "io/xdmf_text.hpp"
 
 #ifndef KELP_VERSION
@@ -30,11 +31,12 @@ namespace kelp::io {
 namespace {
 
 namespace fs = std::filesystem;
+using h5::create_series;
+using h5::set_length;
+using h5::write_row;
 using h5::write_scalar_attr;
 using h5::write_string_attr;
 
-constexpr hsize_t kChunkFrames = 64;                       // frames per chunk, at most
-constexpr std::size_t kMaxChunkBytes = 512 * 1024;         // stays under HDF5's 1 MiB chunk cache
 constexpr std::size_t kXdmfAlwaysRewriteBytes = 1u << 20;  // see maybe_write_xdmf()
 constexpr double kXdmfMaxLagSeconds = 10.0;                // see maybe_write_xdmf()
 
@@ -83,51 +85,6 @@ void validate_stem_name(const std::string& name) {
   if (name.empty() || name == "." || name == ".." || bad_chars)
     throw OutputError("invalid stem name '" + name +
                       "': must be non-empty and contain no '/', '\\', ':' or control characters");
-}
-
-// An empty float64 dataset of shape (0, row...) extendible along the first axis.
-h5::Dataset create_series(hid_t group, const char* name, const std::vector<hsize_t>& row,
-                          const std::string& where) {
-  const std::string what = "creating dataset " + where;
-  const int rank = static_cast<int>(row.size()) + 1;
-  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{0};
-  std::size_t row_bytes = sizeof(double);
-  for (const hsize_t d : row) {
-    dims.push_back(d);
-    maxdims.push_back(d);
-    chunk.push_back(d);
-    row_bytes *= static_cast<std::size_t>(d);
-  }
-  chunk[0] = std::clamp<hsize_t>(static_cast<hsize_t>(kMaxChunkBytes / row_bytes), 1, kChunkFrames);
-  h5::Space space(h5::check_id(H5Screate_simple(rank, dims.data(), maxdims.data()), what));
-  h5::Plist dcpl(h5::check_id(H5Pcreate(H5P_DATASET_CREATE), what));
-  h5::check(H5Pset_chunk(dcpl.get(), rank, chunk.data()), what);
-  return h5::Dataset(h5::check_id(
-      H5Dcreate2(group, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
-      what));
-}
-
-// Writes one row into an already extended dataset at index `frame`.
-void write_row(hid_t ds, hsize_t frame, const std::vector<hsize_t>& row, const double* data,
-               const std::string& where) {
-  const std::string what = "writing frame to " + where;
-  const int rank = static_cast<int>(row.size()) + 1;
-  std::vector<hsize_t> start(static_cast<std::size_t>(rank), 0), count{1};
-  start[0] = frame;
-  count.insert(count.end(), row.begin(), row.end());
-  h5::Space file_space(h5::check_id(H5Dget_space(ds), what));
-  h5::check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr,
-                                count.data(), nullptr),
-            what);
-  h5::Space mem_space(h5::check_id(H5Screate_simple(rank, count.data(), nullptr), what));
-  h5::check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, mem_space.get(), file_space.get(), H5P_DEFAULT, data),
-            what);
-}
-
-herr_t set_length(hid_t ds, hsize_t frames, const std::vector<hsize_t>& row) {
-  std::vector<hsize_t> dims{frames};
-  dims.insert(dims.end(), row.begin(), row.end());
-  return H5Dset_extent(ds, dims.data());
 }
 
 // XDMF segment connectivity "0 1 1 2 ..." of a stem of `segments` segments.

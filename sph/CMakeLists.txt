@@ -10,6 +10,7 @@ add_library(kelp_sph
   damping_zone.cpp
   vegetation_zone.cpp
   wave_window.cpp
+  window_target.cpp
   wavemaker_driver.cpp
   wave_flume.cpp
   mdbc.cpp

@@ -94,11 +94,13 @@ class Builder {
   void add_vegetation_zones();
   void add_wave_window(const WaveWindowSceneSpec& w);
   Real check_window_scene(const WaveWindowSceneSpec& w);
-  void check_window_ends(const WaveWindowSceneSpec& w, const hydro::StokesWave& stokes,
+  void check_window_ends(const WaveWindowSceneSpec& w, const hydro::StokesWave* stokes,
                          Real length);
-  void add_window_pistons(const WaveWindowSceneSpec& w, const WindowWave& wave, Real start,
-                          Real end);
-  std::size_t add_window_fluid(const WaveWindowSceneSpec& w, const WindowWave& wave, Real start,
+  std::shared_ptr<const WindowTarget> make_window_target(const WaveWindowSceneSpec& w, Real depth,
+                                                         Real start, Real end);
+  void add_window_pistons(const WaveWindowSceneSpec& w,
+                          const std::shared_ptr<const WindowTarget>& target, Real start, Real end);
+  std::size_t add_window_fluid(const WaveWindowSceneSpec& w, const WindowTarget& target, Real start,
                                Real end, Real depth, Real crest);
   void set_window_densities(const FluidModel<D>& model);
 
@@ -763,7 +765,7 @@ Real Builder<D>::check_window_scene(const WaveWindowSceneSpec& w) {
 // The window's ends against the domain: walls need it closed in x, periodic ends a periodic
 // domain a whole number of wavelengths long; a 3D window periodic sides at least 6 h apart.
 template <int D>
-void Builder<D>::check_window_ends(const WaveWindowSceneSpec& w, const hydro::StokesWave& stokes,
+void Builder<D>::check_window_ends(const WaveWindowSceneSpec& w, const hydro::StokesWave* stokes,
                                    Real length) {
   const std::string where = "<wave_window>";
   const Real dp = spec_.dp;
@@ -789,7 +791,12 @@ void Builder<D>::check_window_ends(const WaveWindowSceneSpec& w, const hydro::St
                " m) is not the <domain>'s periodic length " + num(domain_length) +
                " m; allowed: the tank spanning the domain along x");
     }
-    const Real lambda = stokes.wavelength();
+    if (!stokes) {
+      fail(w.line, where,
+           "ends=\"periodic\" with source=\"record\": a recorded field is not periodic along "
+           "the window; allowed: ends=\"pistons\" with a record");
+    }
+    const Real lambda = stokes->wavelength();
     const Real waves = std::max(Real(1), std::round(length / lambda));
     if (std::abs(length - waves * lambda) > dp) {
       fail(w.line, where,
@@ -820,28 +827,29 @@ void Builder<D>::check_window_ends(const WaveWindowSceneSpec& w, const hydro::St
 
 // A flux-following piston at each end of the window, `piston_layers` thick behind its face.
 template <int D>
-void Builder<D>::add_window_pistons(const WaveWindowSceneSpec& w, const WindowWave& wave,
-                                    Real start, Real end) {
+void Builder<D>::add_window_pistons(const WaveWindowSceneSpec& w,
+                                    const std::shared_ptr<const WindowTarget>& target, Real start,
+                                    Real end) {
   const std::string where = "<wave_window>";
   const Real dp = spec_.dp;
   const TankSpec& t = spec_.tanks.front();
   const std::string tank_where = "the <tank> at line " + std::to_string(t.line);
-  const hydro::StokesWave& stokes = wave.stokes();
   const Real thick = w.piston_layers * dp;
   for (int side = 0; side < 2; ++side) {
     const Real face = side == 0 ? start : end;
-    auto motion = std::make_shared<WindowPistonMotion>(wave, face);
-    const Real s0 = std::sin(stokes.phase(face, 0.0)), amp = motion->amplitude();
-    const Real back = side == 0 ? face - thick + amp * (s0 - 1) : face + thick + amp * (s0 + 1);
+    auto motion = std::make_shared<WindowPistonMotion>(target, face);
+    const auto [lowest, highest] = motion->travel();
+    const Real back = side == 0 ? face - thick + lowest : face + thick + highest;
     const Real wall = side == 0 ? t.lo.x() : t.hi.x();
     if (side == 0 ? back < wall : back > wall) {
       const char* attr = side == 0 ? "start" : "end";
       fail(w.line, where,
            std::string("attribute '") + attr + "' = " + num(face) + " m: the piston's back " +
                "face travels to " + num(back) + " m (" + std::to_string(w.piston_layers) +
-               " layers of dp and a stroke of +-" + num(amp) + " m), beyond the inner " +
-               "wall of " + tank_where + " at " + num(wall) + " m; allowed: " + attr +
-               (side == 0 ? " >= " : " <= ") + num(face + wall - back) + " m, or a longer tank");
+               " layers of dp and a travel of " + num(lowest) + " ... " + num(highest) +
+               " m), beyond the inner " + "wall of " + tank_where + " at " + num(wall) +
+               " m; allowed: " + attr + (side == 0 ? " >= " : " <= ") + num(face + wall - back) +
+               " m, or a longer tank");
     }
     const Real cells = face / dp;
     if (std::abs(cells - std::round(cells)) > kLatticeSlack * std::max(Real(1), std::abs(cells))) {
@@ -867,9 +875,9 @@ void Builder<D>::add_window_pistons(const WaveWindowSceneSpec& w, const WindowWa
 }
 
 // The window's fluid: the lattice points between start and end under eta(x, 0), with the
-// wave's velocity; returns its part.
+// target's velocity; returns its part.
 template <int D>
-std::size_t Builder<D>::add_window_fluid(const WaveWindowSceneSpec& w, const WindowWave& wave,
+std::size_t Builder<D>::add_window_fluid(const WaveWindowSceneSpec& w, const WindowTarget& target,
                                          Real start, Real end, Real depth, Real crest) {
   const Real dp = spec_.dp;
   const TankSpec& t = spec_.tanks.front();
@@ -883,11 +891,11 @@ std::size_t Builder<D>::add_window_fluid(const WaveWindowSceneSpec& w, const Win
   add_box<D>(p, ParticleKind::Fluid, {to_solver<D>(t.lo), to_solver<D>(hi)}, dp, spec_.rho0);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Real x = p.pos[i][0], z = p.pos[i][D - 1] - bed;
-    if (x <= start || x >= end || z >= depth + wave.eta(x, 0.0))
+    if (x <= start || x >= end || z >= depth + target.eta(x, 0.0))
       continue;
     Vec<D> v = Vec<D>::Zero();
-    v[0] = static_cast<Real>(wave.u(x, z, 0.0));
-    v[D - 1] = static_cast<Real>(wave.w(x, z, 0.0));
+    v[0] = static_cast<Real>(target.u(x, z, 0.0));
+    v[D - 1] = static_cast<Real>(target.w(x, z, 0.0));
     staged_.push_back({ParticleKind::Fluid, p.pos[i], v, part});
   }
   return part;
@@ -898,7 +906,6 @@ std::size_t Builder<D>::add_window_fluid(const WaveWindowSceneSpec& w, const Win
 template <int D>
 void Builder<D>::add_wave_window(const WaveWindowSceneSpec& w) {
   const std::string where = "<wave_window>";
-  const Real g = spec_.gravity.norm();
   const Real depth = check_window_scene(w);
   const TankSpec& t = spec_.tanks.front();
   const std::string tank_where = "the <tank> at line " + std::to_string(t.line);
@@ -930,31 +937,20 @@ void Builder<D>::add_wave_window(const WaveWindowSceneSpec& w) {
              " m (the inner x range [" + num(start) + ", " + num(end) + "] m of " + tank_where +
              "); allowed: zone < " + num(0.5 * length) + " m, or a longer tank");
   }
-  std::optional<hydro::StokesWave> stokes;
-  try {
-    stokes.emplace(w.height, w.period, depth, g, w.x0 ? *w.x0 : 0.5 * (start + end), w.phase);
-  } catch (const std::invalid_argument& e) {
-    fail(w.line, where, e.what());
-  }
-  const WindowWave wave(*stokes, w.order);
-  scene_.wave_warnings = hydro::wave_validity_warnings(w.height, w.period, depth, g);
-  // The highest crest over one wavelength at t = 0.
-  Real crest = 0;
-  const int samples = 256;
-  for (int k = 0; k < samples; ++k)
-    crest = std::max(crest, static_cast<Real>(wave.eta(stokes->wavelength() * k / samples, 0.0)));
+  const std::shared_ptr<const WindowTarget> target = make_window_target(w, depth, start, end);
+  const Real crest = std::max(Real(0), static_cast<Real>(target->highest_crest(start, end)));
   if (bed + depth + crest > t.hi.z()) {
     fail(w.line, where,
          "the wave's crest reaches z = " + num(bed + depth + crest) + " m, above the walls of " +
              tank_where + " (top " + num(t.hi.z()) + " m); allowed: a tank whose hi z is at " +
              "least bed + depth + crest");
   }
-  check_window_ends(w, *stokes, length);
+  check_window_ends(w, target->stokes_wave(), length);
   if (pistons)
-    add_window_pistons(w, wave, start, end);
-  const std::size_t part = add_window_fluid(w, wave, start, end, depth, crest);
+    add_window_pistons(w, target, start, end);
+  const std::size_t part = add_window_fluid(w, *target, start, end, depth, crest);
   part_surface_[part] = bed + depth;  // the walls near it: hydrostatic to the still level
-  scene_.window_wave = wave;
+  scene_.window_target = target;
   RelaxationZonesSpec rz;
   rz.start = start;
   rz.end = end;
@@ -966,16 +962,67 @@ void Builder<D>::add_wave_window(const WaveWindowSceneSpec& w) {
   scene_.relaxation_zones = rz;
 }
 
+// The window's target: the Stokes wave of its attributes, or the record its caller has read
+// (covering the window's x range, the run's time span and the window's depth).
+template <int D>
+std::shared_ptr<const WindowTarget> Builder<D>::make_window_target(const WaveWindowSceneSpec& w,
+                                                                   Real depth, Real start,
+                                                                   Real end) {
+  const std::string where = "<wave_window>";
+  const Real g = spec_.gravity.norm();
+  if (w.source == WindowSource::Record) {
+    const std::string file = "the record '" + w.record_path + "'";
+    if (!w.record)
+      fail(w.line, where, "source=\"record\": " + file + " was not read");
+    const WindowRecordSamples& r = w.record->samples();
+    if (w.ends != WindowEnds::Pistons) {
+      fail(w.line, where,
+           std::string("source=\"record\" with ends=\"") + word_of(w.ends) +
+               "\": the window follows the record's flux through its ends; allowed: "
+               "ends=\"pistons\"");
+    }
+    if (std::abs(r.depth - depth) > 0.5 * spec_.dp) {
+      fail(w.line, where,
+           file + " was recorded at the still water depth " + num(r.depth) +
+               " m, and the window's depth is " + num(depth) +
+               " m; allowed: depth (or the <fluid>'s h_swl) within dp/2 of the record's");
+    }
+    if (start < r.x.front() - kLatticeSlack * spec_.dp ||
+        end > r.x.back() + kLatticeSlack * spec_.dp) {
+      fail(w.line, where,
+           file + " covers x from " + num(r.x.front()) + " to " + num(r.x.back()) +
+               " m, and the window's fluid spans [" + num(start) + ", " + num(end) +
+               "] m; allowed: a window inside the record's x range");
+    }
+    if (w.record->first_time() > 1e-9) {
+      fail(w.line, where,
+           "attribute 'record_start' = " + num(w.record_start) + " s is before the first sample " +
+               "of " + file + " at " + num(r.t.front()) +
+               " s; allowed: record_start >= " + num(r.t.front()) + " s");
+    }
+    return w.record;
+  }
+  std::optional<hydro::StokesWave> stokes;
+  try {
+    stokes.emplace(w.height, w.period, depth, g, w.x0 ? *w.x0 : 0.5 * (start + end), w.phase);
+  } catch (const std::invalid_argument& e) {
+    fail(w.line, where, e.what());
+  }
+  scene_.wave_warnings = hydro::wave_validity_warnings(w.height, w.period, depth, g);
+  return std::make_shared<WindowWave>(*stokes, w.order);
+}
+
 // The window's fluid takes the target's hydrostatic-plus-dynamic pressure at t = 0.
 template <int D>
 void Builder<D>::set_window_densities(const FluidModel<D>& model) {
   ParticleSet<D>& p = scene_.particles;
   const Real g = model.opt.gravity.norm(), bed = scene_.relaxation_zones->bed;
-  const WindowWave& wave = *scene_.window_wave;
+  const WindowTarget& target = *scene_.window_target;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (staged_[i].part != *window_part_)
       continue;
-    const Real pressure = wave.pressure(p.pos[i][0], p.pos[i][D - 1] - bed, 0.0, model.opt.rho0, g);
+    const Real pressure =
+        target.pressure(p.pos[i][0], p.pos[i][D - 1] - bed, 0.0, model.opt.rho0, g);
     p.rho[i] = model.eos.density(pressure);
   }
 }

@@ -144,7 +144,13 @@ struct VegetationZoneSceneSpec {
 // and pressure, and a relaxation zone of `zone` at each end of the tank's inner x range.
 enum class WindowEnds { Walls, Periodic, Pistons };
 enum class WindowRelaxation { Velocity, VelocityDensity };
+// What the window follows: a Stokes wave, or a coarser run's nesting record
+// (sph/window_target.hpp, docs/WAVES.md "Nested windows").
+enum class WindowSource { Stokes, Record };
 // The case-file words of the options (casefile/schema.cpp lists them from here).
+constexpr std::array<OptionWord<WindowSource>, 2> option_words(WindowSource) {
+  return {{{WindowSource::Stokes, "stokes"}, {WindowSource::Record, "record"}}};
+}
 constexpr std::array<OptionWord<WindowEnds>, 3> option_words(WindowEnds) {
   return {{{WindowEnds::Pistons, "pistons"},
            {WindowEnds::Walls, "walls"},
@@ -155,6 +161,13 @@ constexpr std::array<OptionWord<WindowRelaxation>, 2> option_words(WindowRelaxat
            {WindowRelaxation::VelocityDensity, "velocity_density"}}};
 }
 struct WaveWindowSceneSpec {
+  WindowSource source = WindowSource::Stokes;
+  // source = record: the record's path as given (relative to the case file's folder), the
+  // record time at window time 0 [s], and the record itself (read by the caller of
+  // build_scene, e.g. app/, which owns files).
+  std::string record_path;
+  double record_start = 0.0;
+  std::shared_ptr<const RecordedWindowTarget> record;
   WindowWaveOrder order = WindowWaveOrder::Second;
   double height = 0.0;          // [m]
   double period = 0.0;          // [s]
@@ -270,7 +283,7 @@ struct Scene {
   std::vector<DampingZoneSpec> damping_zones;
   std::vector<VegetationZoneSpec> vegetation_zones;  // VegetationZone<D> after every step
   // <wave_window>: its target wave and relaxation zones (RelaxationZones<D> after every step).
-  std::optional<WindowWave> window_wave;
+  std::shared_ptr<const WindowTarget> window_target;
   std::optional<RelaxationZonesSpec> relaxation_zones;
   // ends="pistons": the two pistons (MovingBoundary groups kWindowPistonGroups), driven by
   // PistonWavemakerDriver.

@@ -41,19 +41,39 @@ double WindowWave::pressure(double x, double z, double t, double rho0, double g)
   return std::max(0.0, p);
 }
 
-double WindowPistonMotion::amplitude() const {
-  const hydro::StokesWave& s = wave_.stokes();
-  return 0.5 * s.height() / (s.k() * s.depth());
+double WindowWave::piston_flux(double x, double t) const {
+  return 0.5 * wave_.height() * wave_.omega() / wave_.k() * std::cos(wave_.phase(x, t));
+}
+
+double WindowWave::piston_volume(double x, double t) const {
+  return 0.5 * wave_.height() / wave_.k() *
+         (std::sin(wave_.phase(x, 0.0)) - std::sin(wave_.phase(x, t)));
+}
+
+std::pair<double, double> WindowWave::piston_travel(double x) const {
+  const double a = 0.5 * wave_.height() / (wave_.k() * wave_.depth());
+  const double s0 = std::sin(wave_.phase(x, 0.0));
+  return {a * (s0 - 1), a * (s0 + 1)};
+}
+
+double WindowWave::highest_crest(double /*x0*/, double /*x1*/) const {
+  double crest = 0;
+  const int samples = 256;
+  for (int k = 0; k < samples; ++k)
+    crest = std::max(crest, eta(wave_.wavelength() * k / samples, 0.0));
+  return crest;
 }
 
 double WindowPistonMotion::displacement(double t) const {
-  const hydro::StokesWave& s = wave_.stokes();
-  return amplitude() * (std::sin(s.phase(x_face_, 0.0)) - std::sin(s.phase(x_face_, t)));
+  return target_->piston_volume(x_face_, t) / target_->depth();
 }
 
 double WindowPistonMotion::velocity(double t) const {
-  const hydro::StokesWave& s = wave_.stokes();
-  return amplitude() * s.omega() * std::cos(s.phase(x_face_, t));
+  return target_->piston_flux(x_face_, t) / target_->depth();
+}
+
+std::pair<double, double> WindowPistonMotion::travel() const {
+  return target_->piston_travel(x_face_);
 }
 
 Real jacobsen_weight(Real xi) {
@@ -65,9 +85,10 @@ Real jacobsen_weight(Real xi) {
 }
 
 template <int D>
-RelaxationZones<D>::RelaxationZones(const RelaxationZonesSpec& spec, const WindowWave& wave,
-                                    const TaitEos& eos, Real g)
-    : spec_(spec), wave_(wave), eos_(eos), g_(g) {
+RelaxationZones<D>::RelaxationZones(const RelaxationZonesSpec& spec,
+                                    std::shared_ptr<const WindowTarget> target, const TaitEos& eos,
+                                    Real g)
+    : spec_(spec), target_(std::move(target)), eos_(eos), g_(g) {
   if (!(spec.zone > 0)) {
     throw std::invalid_argument("relaxation zones: the zone length must be > 0 m (got " +
                                 std::to_string(spec.zone) + ")");
@@ -109,11 +130,12 @@ void RelaxationZones<D>::after_step(Real t_new, Real dt, ParticleSet<D>& p) {
     const Real f = 1 - std::exp(-spec_.rate * dt * w);
     const Real z = p.pos[i][D - 1] - spec_.bed;
     Vec<D> target = Vec<D>::Zero();
-    target[0] = static_cast<Real>(wave_.u(x, z, t_new));
-    target[D - 1] = static_cast<Real>(wave_.w(x, z, t_new));
+    target[0] = static_cast<Real>(target_->u(x, z, t_new));
+    target[D - 1] = static_cast<Real>(target_->w(x, z, t_new));
     p.vel[i] += f * (target - p.vel[i]);
     if (spec_.density) {
-      const Real rho = eos_.density(static_cast<Real>(wave_.pressure(x, z, t_new, eos_.rho0, g_)));
+      const Real rho =
+          eos_.density(static_cast<Real>(target_->pressure(x, z, t_new, eos_.rho0, g_)));
       p.rho[i] += f * (rho - p.rho[i]);
     }
   }

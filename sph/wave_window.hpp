@@ -7,13 +7,18 @@
 //   v += (1 - exp(-rate dt w)) (v_target - v),
 // the rate form making the blend independent of dt (Jacobsen blends once per step). As in
 // DualSPHysics' relaxation zones (Altomare et al. 2017, Coastal Eng. 127) no particle is created
-// or removed.
+// or removed. The target is a WindowTarget (sph/window_target.hpp): a Stokes wave (WindowWave,
+// here) or a coarser run's recorded field.
 #pragma once
+
+#include <memory>
+#include <utility>
 
 #include "hydro/wave_theory.hpp"
 #include "hydro/wavemaker.hpp"
 #include "sph/model.hpp"
 #include "sph/simulation.hpp"
+#include "sph/window_target.hpp"
 
 namespace kelp::sph {
 
@@ -21,19 +26,31 @@ namespace kelp::sph {
 // measured up from the bed, as in hydro/wave_theory.hpp.
 enum class WindowWaveOrder { Linear, Second };
 
-class WindowWave {
+// The pistons follow the linear flux Q1 = (a omega / k) cos theta (the depth integral of u1
+// from the bed to the still level), so X(t) = a / (k h) (sin theta(x_face, 0) - sin
+// theta(x_face, t)); following the second-order flux as well radiates a free second harmonic
+// (docs/WAVES.md).
+class WindowWave : public WindowTarget {
  public:
   WindowWave(const hydro::StokesWave& wave, WindowWaveOrder order) : wave_(wave), order_(order) {}
   const hydro::StokesWave& stokes() const { return wave_; }
   WindowWaveOrder order() const { return order_; }
 
-  double eta(double x, double t) const;
-  double u(double x, double z, double t) const;
-  double w(double x, double z, double t) const;
+  double depth() const override { return wave_.depth(); }
+  double eta(double x, double t) const override;
+  double u(double x, double z, double t) const override;
+  double w(double x, double z, double t) const override;
   // Pressure [Pa]: hydrostatic below the still level plus the linear dynamic part
   // rho g eta1 cosh(kz) / cosh(kh) (z clipped to h above the still level; the second-order
   // pressure terms are not included), never below 0.
-  double pressure(double x, double z, double t, double rho0, double g) const;
+  double pressure(double x, double z, double t, double rho0, double g) const override;
+  double piston_flux(double x, double t) const override;
+  double piston_volume(double x, double t) const override;
+  std::pair<double, double> piston_travel(double x) const override;
+  // Over one wavelength at t = 0 (the wave is periodic).
+  double highest_crest(double x0, double x1) const override;
+  double u_amplitude(double /*x*/, double z) const override { return wave_.u_amplitude(z); }
+  const hydro::StokesWave* stokes_wave() const override { return &wave_; }
 
  private:
   hydro::StokesWave wave_;
@@ -41,21 +58,22 @@ class WindowWave {
 };
 
 // A piston end of a window (ends="pistons"): a wall at rest at x_face that moves along x so
-// that the volume flux through it is the target's linear flux Q1 = (a omega / k) cos theta
-// (the depth integral of u1 from the bed to the still level): U(t) = Q1(x_face, t) / h,
-// X(t) = a / (k h) (sin theta(x_face, 0) - sin theta(x_face, t)), X(0) = 0, no ramp. The window's
-// volume then follows the target's to first order; the relaxation zone next to it turns the
-// piston's uniform velocity into the target's profile.
+// that the volume flux through it is the target's piston flux: U(t) = Q(x_face, t) / h,
+// X(t) = integral of U from 0 to t, X(0) = 0, no ramp. The window's volume then follows the
+// target's; the relaxation zone next to it turns the piston's uniform velocity into the
+// target's profile.
 class WindowPistonMotion : public hydro::PaddleMotion {
  public:
-  WindowPistonMotion(const WindowWave& wave, double x_face) : wave_(wave), x_face_(x_face) {}
+  WindowPistonMotion(std::shared_ptr<const WindowTarget> target, double x_face)
+      : target_(std::move(target)), x_face_(x_face) {}
   double displacement(double t) const override;
   double velocity(double t) const override;
-  double target_elevation(double x, double t) const override { return wave_.eta(x, t); }
-  double amplitude() const;  // a / (k h) [m]: the largest |X - X_mean|
+  double target_elevation(double x, double t) const override { return target_->eta(x, t); }
+  // The lowest and highest X over the target's time span [m].
+  std::pair<double, double> travel() const;
 
  private:
-  WindowWave wave_;
+  std::shared_ptr<const WindowTarget> target_;
   double x_face_;
 };
 
@@ -73,8 +91,8 @@ template <int D>
 class RelaxationZones : public StepModifier<D> {
  public:
   // Throws std::invalid_argument for zone <= 0, 2 zone >= end - start or rate < 0.
-  RelaxationZones(const RelaxationZonesSpec& spec, const WindowWave& wave, const TaitEos& eos,
-                  Real g);
+  RelaxationZones(const RelaxationZonesSpec& spec, std::shared_ptr<const WindowTarget> target,
+                  const TaitEos& eos, Real g);
 
   // Jacobsen's weight w in [0, 1] at x (0 outside the zones).
   Real weight(Real x) const;
@@ -83,7 +101,7 @@ class RelaxationZones : public StepModifier<D> {
 
  private:
   RelaxationZonesSpec spec_;
-  WindowWave wave_;
+  std::shared_ptr<const WindowTarget> target_;
   TaitEos eos_;
   Real g_;
 };

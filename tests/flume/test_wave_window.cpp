@@ -54,7 +54,7 @@ TEST(WaveWindowUnits, JacobsenWeightRisesSmoothlyFromZeroToOne) {
 // (Simpson's rule over 0 <= z <= h), and its displacement is the integral of its velocity.
 TEST(WaveWindowUnits, PistonFluxIsTheTargetsLinearFlux) {
   const hydro::StokesWave stokes(kHeight, kPeriod, kDepth, kG, 0.0, 0.3);
-  const WindowWave wave(stokes, WindowWaveOrder::Second);
+  const auto wave = std::make_shared<WindowWave>(stokes, WindowWaveOrder::Second);
   const double face = -0.25;
   const WindowPistonMotion piston(wave, face);
   EXPECT_EQ(piston.displacement(0.0), 0.0);
@@ -74,11 +74,104 @@ TEST(WaveWindowUnits, PistonFluxIsTheTargetsLinearFlux) {
   }
 }
 
+// The reference wave of 2nd-order Stokes theory sampled on a record's grid (dx = dz = 5 mm,
+// dt = 5 ms, NaN above the surface, as a <nesting_record> writes it).
+WindowRecordSamples sampled_stokes(const hydro::StokesWave& stokes, double x0, double x1,
+                                   double t1) {
+  WindowRecordSamples r;
+  r.depth = kDepth;
+  const double dx = 0.005, dt = 0.005;
+  for (double x = x0; x <= x1 + 1e-12; x += dx)
+    r.x.push_back(x);
+  for (double z = 0; z <= kDepth + 0.08 + 1e-12; z += dx)
+    r.z.push_back(z);
+  for (int n = 0; n * dt <= t1 + 1e-12; ++n)
+    r.t.push_back(n * dt);
+  for (const double t : r.t) {
+    for (const double x : r.x) {
+      const double top = kDepth + stokes.eta(x, t);
+      r.surface.push_back(top);
+      for (const double z : r.z) {
+        const bool wet = z <= top;
+        r.u.push_back(wet ? stokes.u(x, z, t) : std::nan(""));
+        r.w.push_back(wet ? stokes.w(x, z, t) : std::nan(""));
+      }
+    }
+  }
+  return r;
+}
+
+// A recorded target of the Stokes wave interpolates it to the grid's second-order error: the
+// elevation and velocity within 0.5 % of their amplitudes, and the piston's flux is the whole
+// volume flux, the integral of u from the bed to the surface (by Simpson's rule on the exact
+// field), its displacement the integral of that flux.
+TEST(WaveWindowUnits, RecordedTargetFollowsTheSampledWave) {
+  const hydro::StokesWave stokes(kHeight, kPeriod, kDepth, kG, 0.0, 0.3);
+  const double offset = 0.4;
+  const RecordedWindowTarget target(sampled_stokes(stokes, -0.3, 0.3, 4.0), offset);
+  // The volume flux through x: u from the bed to the surface by Simpson's rule.
+  const auto exact_flux = [&](double x, double t) {
+    const double top = kDepth + stokes.eta(x, t);
+    const int n = 200;
+    double q = 0;
+    for (int i = 0; i <= n; ++i) {
+      const double weight = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
+      q += weight * stokes.u(x, top * i / n, t);
+    }
+    return q * top / n / 3;
+  };
+  EXPECT_EQ(target.depth(), kDepth);
+  EXPECT_NEAR(target.last_time(), 4.0 - offset, 1e-12);
+  const double a = 0.5 * kHeight, u_top = stokes.u_amplitude(kDepth);
+  for (const double t : {0.0, 0.313, 1.171, 2.9}) {
+    for (const double x : {-0.2512, -0.0031, 0.1777}) {
+      EXPECT_NEAR(target.eta(x, t), stokes.eta(x, t + offset), 5e-3 * a) << x << " " << t;
+      for (const double z : {0.0, 0.1234, 0.3011}) {
+        EXPECT_NEAR(target.u(x, z, t), stokes.u(x, z, t + offset), 5e-3 * u_top);
+        EXPECT_NEAR(target.w(x, z, t), stokes.w(x, z, t + offset), 5e-3 * u_top);
+      }
+      const double q = exact_flux(x, t + offset);
+      EXPECT_NEAR(target.piston_flux(x, t), q, 5e-3 * a * stokes.omega() / stokes.k());
+    }
+    const double dt = 1e-4;
+    EXPECT_NEAR(
+        (target.piston_volume(-0.25, t + dt) - target.piston_volume(-0.25, t - dt)) / (2 * dt),
+        target.piston_flux(-0.25, t), 1e-6);
+  }
+  EXPECT_EQ(target.piston_volume(-0.25, 0.0), 0.0);
+  // The volume through a face is the time integral of the exact flux (which carries Stokes'
+  // mean mass transport, g H^2 / (8 c), as well), and the face's travel its range over the
+  // record.
+  const double step = 1e-3, span = 4.0 - offset;
+  double volume = 0, lowest = 0, highest = 0;
+  for (int k = 1; k * step <= span + 1e-12; ++k) {
+    const double t = k * step;
+    volume += step / 6 *
+              (exact_flux(-0.25, t - step + offset) +
+               4 * exact_flux(-0.25, t - 0.5 * step + offset) + exact_flux(-0.25, t + offset));
+    lowest = std::min(lowest, volume / kDepth);
+    highest = std::max(highest, volume / kDepth);
+    if (k % 700 == 0) {
+      EXPECT_NEAR(target.piston_volume(-0.25, t), volume, 5e-3 * a / stokes.k()) << "t = " << t;
+    }
+  }
+  const auto travel = target.piston_travel(-0.25);
+  EXPECT_NEAR(travel.first, lowest, 5e-3 * a / (stokes.k() * kDepth));
+  EXPECT_NEAR(travel.second, highest, 5e-3 * a / (stokes.k() * kDepth));
+  double crest = 0;
+  for (int k = 0; k < 1024; ++k)
+    crest = std::max(crest, stokes.eta(stokes.wavelength() * k / 1024, 0.0));
+  EXPECT_NEAR(target.highest_crest(-0.3, 0.3), crest, 2e-3 * a);
+  WindowRecordSamples bad = sampled_stokes(stokes, -0.3, 0.3, 0.02);
+  bad.t[2] = bad.t[1];
+  EXPECT_THROW(RecordedWindowTarget(bad, 0.0), std::invalid_argument);
+}
+
 // A particle held at full weight relaxes towards the target as exp(-rate t): after one step of
 // dt = ln 2 / rate it has half the target's velocity.
 TEST(WaveWindowUnits, ZoneRelaxesAtItsRate) {
   const hydro::StokesWave stokes(kHeight, kPeriod, kDepth, kG);
-  const WindowWave wave(stokes, WindowWaveOrder::Linear);
+  const auto wave = std::make_shared<WindowWave>(stokes, WindowWaveOrder::Linear);
   RelaxationZonesSpec spec;
   spec.start = -0.25;
   spec.end = 0.25;

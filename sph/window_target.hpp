@@ -1,0 +1,87 @@
+// What a wave window follows (docs/WAVES.md, "Wave window"; "Nested windows"): the target flow
+// its fluid starts from, its relaxation zones pull towards and its end pistons' volume flux
+// follows. Two targets: a Stokes wave (WindowWave, sph/wave_window.hpp) and a recorded field
+// (RecordedWindowTarget, below): the free surface and the velocity on an x-z grid sampled by
+// a coarser run (its <nesting_record>, io/nesting_record.hpp), so that a fine window nests
+// one-way inside a coarse flume or window. Coordinates: x along the window (world), z up from
+// the bed; the target is uniform across the window (y).
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "common/window_record.hpp"
+
+namespace kelp::hydro {
+class StokesWave;
+}
+
+namespace kelp::sph {
+
+class WindowTarget {
+ public:
+  virtual ~WindowTarget() = default;
+  virtual double depth() const = 0;                          // still water depth h [m]
+  virtual double eta(double x, double t) const = 0;          // elevation above h [m]
+  virtual double u(double x, double z, double t) const = 0;  // [m/s]
+  virtual double w(double x, double z, double t) const = 0;  // [m/s]
+  // Pressure [Pa] for the fluid's initial density and relax="velocity_density", never below 0.
+  virtual double pressure(double x, double z, double t, double rho0, double g) const = 0;
+  // The volume flux per unit width an end piston at x follows [m^2/s], and its time integral
+  // from t = 0 [m^2]; the piston's face moves by piston_volume / h.
+  virtual double piston_flux(double x, double t) const = 0;
+  virtual double piston_volume(double x, double t) const = 0;
+  // The lowest and highest piston_volume(x, t) / h over the target's time span [m].
+  virtual std::pair<double, double> piston_travel(double x) const = 0;
+  // The highest elevation within [x0, x1] over the target's time span [m] (the tank's room).
+  virtual double highest_crest(double x0, double x1) const = 0;
+  // Amplitude of u at (x, z) [m/s] (a coupled stem's start check).
+  virtual double u_amplitude(double x, double z) const = 0;
+  // The Stokes wave behind the target; nullptr for a recorded target.
+  virtual const hydro::StokesWave* stokes_wave() const { return nullptr; }
+};
+
+using kelp::WindowRecordSamples;
+
+// The recorded field, interpolated linearly in t and bilinearly in (x, z) (clamped at the
+// grid's edges). Above the last wet level of a column the velocity is that level's. The
+// pressure is hydrostatic below the local surface, rho0 g (surface - z). The piston flux is
+// the record's whole volume flux, Q = integral of u from the bed to the surface (trapezoids,
+// the top cell cut at the surface), linear in t between samples, so that piston_volume (its
+// exact integral) keeps the nested window's volume equal to the recording run's between
+// the faces. Time t of the window is record time t + offset.
+class RecordedWindowTarget : public WindowTarget {
+ public:
+  // Throws std::invalid_argument for fewer than 2 samples along an axis, axes not increasing,
+  // array sizes that do not match or a column without water.
+  RecordedWindowTarget(WindowRecordSamples samples, double offset);
+
+  double depth() const override { return s_.depth; }
+  double eta(double x, double t) const override;
+  double u(double x, double z, double t) const override;
+  double w(double x, double z, double t) const override;
+  double pressure(double x, double z, double t, double rho0, double g) const override;
+  double piston_flux(double x, double t) const override;
+  double piston_volume(double x, double t) const override;
+  std::pair<double, double> piston_travel(double x) const override;
+  double highest_crest(double x0, double x1) const override;
+  double u_amplitude(double x, double z) const override;
+
+  // Window time span the record covers [s] (its first and last sample, less the offset).
+  double first_time() const { return s_.t.front() - offset_; }
+  double last_time() const { return s_.t.back() - offset_; }
+  const WindowRecordSamples& samples() const { return s_; }
+
+ private:
+  // Bracketing index and weight along an increasing axis (clamped).
+  static std::pair<std::size_t, double> locate(const std::vector<double>& axis, double v);
+  double column_value(const std::vector<double>& field, std::size_t n, double x, double z) const;
+  double time_blend(const std::vector<double>& field, double x, double z, double t) const;
+
+  WindowRecordSamples s_;
+  double offset_;
+  std::vector<double> flux_;    // Q at each sample, nt x nx [m^2/s]
+  std::vector<double> volume_;  // its integral from the first sample, nt x nx [m^2]
+};
+
+}  // namespace kelp::sph
