@@ -93,12 +93,14 @@ void print_scene_extras(const casefile::CaseSpec& spec, const sph::Scene<D>& sce
           << ", Ursell HL^2/h^3 = " << t->ursell() << "\n";
       out << "    resolution: H/dp = " << t->height() / dp << ", h/dp = " << h / dp
           << ", lambda/dp = " << t->wavelength() / dp << "\n";
-    } else if (w.record) {
-      const sph::WindowRecordSamples& r = w.record->samples();
+    } else if (const auto* record =
+                   dynamic_cast<const sph::RecordedWindowTarget*>(scene.window_target.get())) {
+      const sph::WindowRecordSamples& r = record->samples();
       out << "    target: the nesting record " << w.record_path << " (x " << r.x.front() << " ... "
           << r.x.back() << " m in " << r.x.size() << " columns, " << r.z.size() << " levels, "
           << r.t.size() << " samples from " << r.t.front() << " to " << r.t.back()
-          << " s; window time 0 = record time " << w.record_start << " s), h = " << h << " m\n";
+          << " s; window time 0 = record time " << w.record_start << " s), h = " << h
+          << " m; the pistons follow its flux below " << record->piston_cutoff() << " Hz\n";
       out << "    resolution: h/dp = " << h / dp
           << ", record spacing / dp = " << (r.x[1] - r.x[0]) / dp << "\n";
     }

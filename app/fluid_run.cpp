@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <limits>
 #include <memory>
@@ -16,6 +17,7 @@
 #include "app/gauge_recorder.hpp"
 #include "app/stem_chain.hpp"
 #include "casefile/parser.hpp"
+#include "casefile/schema.hpp"
 #include "io/csv_table.hpp"
 #include "io/run_output.hpp"
 #include "io/sph_output.hpp"
@@ -186,6 +188,67 @@ class AfterStep : public sph::StepModifier<D> {
   GaugeRecorder<D>& gauges_;
 };
 
+// Most grid points of one nesting record (columns x levels): 16 bytes per point and sample on
+// disk, and the sampling time stays a small part of the run's.
+constexpr std::size_t kMaxRecordPoints = 200000;
+
+// The case's nesting records on the scene: columns from start to end, levels from the first
+// tank's bed to the domain's top, `spacing` apart; checked against the domain.
+template <int D>
+std::vector<NestingRecordPlan> plan_nesting_records(const casefile::CaseSpec& spec,
+                                                    const sph::Domain<D>& domain,
+                                                    const sph::FluidModel<D>& model) {
+  const sph::FluidSceneSpec& fs = *spec.fluid;
+  std::vector<NestingRecordPlan> plans;
+  for (const sph::NestingRecordSceneSpec& r : fs.nesting_records) {
+    const std::string where =
+        spec.file + ":" + std::to_string(r.line) + ": <nesting_record name=\"" + r.name + "\">: ";
+    const auto fmt = [](double v) { return casefile::format_real(v); };
+    if (fs.tanks.empty()) {
+      throw casefile::CaseError(where +
+                                "the record's levels start at the bed of the first "
+                                "<tank>, and the scene has none; allowed: a scene with a <tank>");
+    }
+    if (r.start < domain.lo[0] || r.end > domain.hi[0]) {
+      throw casefile::CaseError(where + "the columns from " + fmt(r.start) + " to " + fmt(r.end) +
+                                " m leave the <domain>'s x range [" + fmt(domain.lo[0]) + ", " +
+                                fmt(domain.hi[0]) + "] m; allowed: start and end inside it");
+    }
+    NestingRecordPlan plan;
+    plan.name = r.name;
+    plan.interval = r.interval;
+    io::NestingRecordInfo& info = plan.info;
+    info.dimension = D;
+    info.dp = model.opt.dp;
+    info.depth = model.opt.h_swl;
+    info.case_file = spec.file;
+    info.bed = fs.tanks.front().lo.z();
+    if constexpr (D == 3) {
+      info.y = r.y ? *r.y : 0.5 * (domain.lo[1] + domain.hi[1]);
+      if (info.y < domain.lo[1] || info.y > domain.hi[1]) {
+        throw casefile::CaseError(where + "attribute 'y' = " + fmt(info.y) +
+                                  " m is outside the <domain>'s y range [" + fmt(domain.lo[1]) +
+                                  ", " + fmt(domain.hi[1]) + "] m; allowed: a y inside it");
+      }
+    }
+    const double columns = std::floor((r.end - r.start) / r.spacing + 1e-9) + 1;
+    const double top = std::min<double>(domain.hi[D - 1], fs.tanks.front().hi.z());
+    const double levels = std::floor((top - info.bed) / r.spacing + 1e-9) + 1;
+    if (!(columns * levels <= kMaxRecordPoints) || levels < 2) {
+      throw casefile::CaseError(
+          where + "attribute 'spacing' = " + fmt(r.spacing) + " m gives " + fmt(columns) +
+          " columns x " + fmt(levels) + " levels (bed to the tank's top); allowed: at least 2 " +
+          "levels and at most " + std::to_string(kMaxRecordPoints) + " points");
+    }
+    for (int i = 0; i < static_cast<int>(columns); ++i)
+      info.x.push_back(r.start + i * r.spacing);
+    for (int j = 0; j < static_cast<int>(levels); ++j)
+      info.z.push_back(j * r.spacing);
+    plans.push_back(std::move(plan));
+  }
+  return plans;
+}
+
 // Checkpoint entries of the scene's pieces.
 constexpr const char* kFluidState = "fluid";
 constexpr const char* kPaddleState = "paddle";
@@ -282,8 +345,9 @@ class FluidScene : public RunScene {
     } else {
       output_ = std::make_unique<io::SphOutput>(options.output_dir, spec.name, info);
     }
-    gauges_ = std::make_unique<GaugeRecorder<D>>(options.output_dir, scene.gauges, model,
-                                                 sim_->domain(), resume, kGaugeState);
+    gauges_ = std::make_unique<GaugeRecorder<D>>(
+        options.output_dir, scene.gauges, model, sim_->domain(), resume, kGaugeState,
+        plan_nesting_records<D>(spec, sim_->domain(), model));
     // Coupled stems: results.h5 / <stem>_tip.csv (io/RunOutput) and <stem>_coupling.csv.
     if (!assembly_.stems.empty()) {
       std::vector<io::StemOutputInfo> infos;
@@ -433,6 +497,7 @@ class FluidScene : public RunScene {
       write_paddle_csv(options_.output_dir + "/piston_" + w.side + ".csv", w.driver->record());
     output_->set_status(status);
     output_->close();
+    gauges_->close(status);
     if (stem_output_) {
       stem_output_->set_status(status);
       stem_output_->close();

@@ -12,6 +12,7 @@
 
 #include "casefile/parser.hpp"
 #include "casefile/schema.hpp"
+#include "io/nesting_record.hpp"
 
 namespace kelp::app {
 
@@ -31,11 +32,42 @@ std::string coupling_where(const casefile::CaseSpec& spec, const casefile::StemC
          "\">: ";
 }
 
+// A window with source="record": its record read (io/ owns the file), checked against the
+// run's end time.
+std::shared_ptr<const sph::RecordedWindowTarget> read_window_record(
+    const casefile::CaseSpec& spec, const sph::WaveWindowSceneSpec& w) {
+  const std::string where = spec.file + ":" + std::to_string(w.line) + ": <wave_window>: ";
+  std::shared_ptr<const sph::RecordedWindowTarget> target;
+  try {
+    target = std::make_shared<sph::RecordedWindowTarget>(
+        io::read_nesting_record(w.record_path), w.record_start, w.piston_cutoff.value_or(0.0));
+  } catch (const io::OutputError& e) {
+    throw casefile::CaseError(where + "attribute 'record': " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw casefile::CaseError(where + "attribute 'record': '" + w.record_path + "': " + e.what());
+  }
+  const double end_time = spec.run.end_time;
+  if (end_time > target->last_time() + 1e-9) {
+    std::ostringstream m;
+    m << where << "the record '" << w.record_path << "' ends at " << target->samples().t.back()
+      << " s, window time " << target->last_time() << " s with record_start = " << w.record_start
+      << " s, before the <run>'s end_time " << end_time
+      << " s; allowed: end_time <= " << target->last_time() << " s, or a longer record";
+    throw casefile::CaseError(m.str());
+  }
+  return target;
+}
+
 template <int D>
 sph::Scene<D> build(const casefile::CaseSpec& spec) {
   if (!spec.fluid)
     throw casefile::CaseError(spec.file + ": the case has no <fluid> scene");
   try {
+    if (spec.fluid->wave_window && spec.fluid->wave_window->source == sph::WindowSource::Record) {
+      sph::FluidSceneSpec fluid = *spec.fluid;
+      fluid.wave_window->record = read_window_record(spec, *fluid.wave_window);
+      return sph::build_scene<D>(fluid);
+    }
     return sph::build_scene<D>(*spec.fluid);
   } catch (const sph::SceneError& e) {
     throw casefile::CaseError(e.what());

@@ -23,11 +23,23 @@ std::vector<std::string> GaugeRecorder<D>::columns(sph::GaugeQuantity q) {
   return {};
 }
 
+namespace {
+// Due at time t: never sampled, interval 0, or t has reached the next multiple of the interval
+// after the last sample (a relative 1e-9 slack absorbs round-off of summed step times).
+bool sample_due(sph::Real last, sph::Real interval, sph::Real t) {
+  if (std::isnan(last) || interval <= 0)
+    return true;
+  const sph::Real next = (std::floor(last / interval + 1e-9) + 1.0) * interval;
+  return t >= next - 1e-9 * interval;
+}
+}  // namespace
+
 template <int D>
 GaugeRecorder<D>::GaugeRecorder(const std::string& dir, std::vector<sph::GaugeSpec<D>> gauges,
                                 const sph::FluidModel<D>& model, const sph::Domain<D>& domain,
-                                const StateReader* resume, const std::string& prefix)
-    : gauges_(std::move(gauges)), sampler_(model, domain) {
+                                const StateReader* resume, const std::string& prefix,
+                                std::vector<NestingRecordPlan> records)
+    : gauges_(std::move(gauges)), sampler_(model, domain), records_(std::move(records)) {
   for (std::size_t g = 0; g < gauges_.size(); ++g) {
     for (std::size_t h = 0; h < g; ++h) {
       if (gauges_[h].name == gauges_[g].name)
@@ -50,6 +62,20 @@ GaugeRecorder<D>::GaugeRecorder(const std::string& dir, std::vector<sph::GaugeSp
                                path, header, 0, io::AppendAt{static_cast<std::uintmax_t>(bytes[g])})
                          : std::make_unique<io::CsvTable>(path, header));
   }
+  std::vector<std::int64_t> samples;
+  if (resume && !records_.empty()) {
+    record_last_ = resume->reals(prefix + "/record_last", records_.size());
+    samples = resume->integers(prefix + "/record_samples", records_.size());
+  } else {
+    record_last_.assign(records_.size(), std::numeric_limits<sph::Real>::quiet_NaN());
+  }
+  for (std::size_t r = 0; r < records_.size(); ++r) {
+    const NestingRecordPlan& plan = records_[r];
+    record_files_.push_back(
+        resume ? std::make_unique<io::NestingRecordWriter>(
+                     dir, plan.name, plan.info, io::ResumePoint{static_cast<long>(samples[r]), {}})
+               : std::make_unique<io::NestingRecordWriter>(dir, plan.name, plan.info));
+  }
 }
 
 template <int D>
@@ -59,6 +85,59 @@ void GaugeRecorder<D>::save_state(StateWriter& w, const std::string& prefix) con
     bytes.push_back(static_cast<std::int64_t>(f->bytes()));
   w.reals(prefix + "/last", std::vector<double>(last_.begin(), last_.end()));
   w.integers(prefix + "/csv_bytes", bytes);
+  if (!records_.empty()) {
+    std::vector<std::int64_t> samples;
+    for (const auto& f : record_files_)
+      samples.push_back(f->samples());
+    w.reals(prefix + "/record_last", std::vector<double>(record_last_.begin(), record_last_.end()));
+    w.integers(prefix + "/record_samples", samples);
+  }
+}
+
+template <int D>
+void GaugeRecorder<D>::sample_record(std::size_t r, sph::Real t) {
+  const io::NestingRecordInfo& info = records_[r].info;
+  const std::size_t nx = info.x.size(), nz = info.z.size();
+  std::vector<double> surface(nx), u(nx * nz), w(nx * nz);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < nx; ++i) {
+    sph::Vec<D> point = sph::Vec<D>::Zero();
+    point[0] = static_cast<sph::Real>(info.x[i]);
+    if constexpr (D == 3)
+      point[1] = static_cast<sph::Real>(info.y);
+    point[D - 1] = static_cast<sph::Real>(info.bed);
+    const double top = sampler_.elevation(point) - info.bed;
+    surface[i] = top;
+    for (std::size_t j = 0; j < nz; ++j) {
+      const std::size_t k = i * nz + j;
+      if (!(info.z[j] <= top)) {
+        u[k] = w[k] = nan;
+        continue;
+      }
+      point[D - 1] = static_cast<sph::Real>(info.bed + info.z[j]);
+      const sph::Vec<D> v = sampler_.velocity(point);
+      u[k] = v[0];
+      w[k] = v[D - 1];
+    }
+  }
+  record_files_[r]->write_sample(t, surface, u, w);
+  record_last_[r] = t;
+}
+
+template <int D>
+void GaugeRecorder<D>::close(const std::string& status) {
+  for (auto& f : record_files_) {
+    f->set_status(status);
+    f->close();
+  }
+}
+
+template <int D>
+void GaugeRecorder<D>::bind_once(bool& bound, const sph::ParticleSet<D>& p) {
+  if (!bound) {
+    sampler_.bind(p);
+    bound = true;
+  }
 }
 
 template <int D>
@@ -88,21 +167,16 @@ template <int D>
 void GaugeRecorder<D>::record(sph::Real t, const sph::ParticleSet<D>& p) {
   bool bound = false;
   for (std::size_t g = 0; g < gauges_.size(); ++g) {
-    // Due: never sampled, interval 0, or t has reached the next multiple of the interval
-    // after the last sample (a relative 1e-9 slack absorbs round-off of summed step times).
-    const sph::Real interval = gauges_[g].interval;
-    bool due = std::isnan(last_[g]) || interval <= 0;
-    if (!due) {
-      const sph::Real next = (std::floor(last_[g] / interval + 1e-9) + 1.0) * interval;
-      due = t >= next - 1e-9 * interval;
-    }
-    if (!due)
+    if (!sample_due(last_[g], gauges_[g].interval, t))
       continue;
-    if (!bound) {
-      sampler_.bind(p);
-      bound = true;
-    }
+    bind_once(bound, p);
     sample(g, t);
+  }
+  for (std::size_t r = 0; r < records_.size(); ++r) {
+    if (!sample_due(record_last_[r], static_cast<sph::Real>(records_[r].interval), t))
+      continue;
+    bind_once(bound, p);
+    sample_record(r, t);
   }
 }
 

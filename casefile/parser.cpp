@@ -497,6 +497,15 @@ class Validator {
                      "\"; allowed: " + rule_text(*n.def, r));
           }
           break;
+        case RuleDef::Kind::RequiredWhenWord:
+          if (!n.given(r.a) && n.values.count(r.b) &&
+              std::get<std::string>(n.values.at(r.b)) == r.word) {
+            const AttrDef* da = n.def->find_attr(r.a);
+            fail(n.line, label,
+                 "missing attribute '" + r.a + "' (" + allowed_text(*da) + ") with " + r.b + "=\"" +
+                     r.word + "\"; allowed: " + rule_text(*n.def, r));
+          }
+          break;
         case RuleDef::Kind::Less:
         case RuleDef::Kind::LessOrEqual: {
           if (!n.values.count(r.a) || !n.values.count(r.b))
@@ -806,6 +815,14 @@ StemCaseSpec build_stem(const Node& n) {
   return s;
 }
 
+// A path given in the case file: absolute as given, relative to the case file's folder.
+std::string case_relative_path(const std::string& file, const std::string& given_text) {
+  const std::filesystem::path given(given_text);
+  return given.is_absolute()
+             ? given_text
+             : (std::filesystem::path(file).parent_path() / given).lexically_normal().string();
+}
+
 HydrodynamicsSpec build_hydrodynamics(const Node& n, const std::string& file) {
   HydrodynamicsSpec h;
   h.fluid_density = real_at(n, "fluid_density");
@@ -837,11 +854,7 @@ HydrodynamicsSpec build_hydrodynamics(const Node& n, const std::string& file) {
     } else if (tag == "velocity_record") {
       VelocityRecordSpec r;
       r.file = trim(str_at(*c, "file"));
-      const std::filesystem::path given(r.file);
-      r.path =
-          given.is_absolute()
-              ? r.file
-              : (std::filesystem::path(file).parent_path() / given).lexically_normal().string();
+      r.path = case_relative_path(file, r.file);
       r.depth = real_at(*c, "depth");
       r.direction = vec_at(*c, "direction");
       r.line = c->line;
@@ -987,6 +1000,16 @@ sph::FluidSceneSpec build_fluid(const Node& n, const std::string& file) {
       g.interval = real_at(*c, "interval");
       g.line = c->line;
       f.gauges.push_back(g);
+    } else if (tag == "nesting_record") {
+      sph::NestingRecordSceneSpec r;
+      r.name = name;
+      r.start = real_at(*c, "start");
+      r.end = real_at(*c, "end");
+      r.spacing = real_at(*c, "spacing");
+      r.y = optional_real<double>(*c, "y");
+      r.interval = real_at(*c, "interval");
+      r.line = c->line;
+      f.nesting_records.push_back(r);
     } else if (tag == "wavemaker") {
       sph::WavemakerSceneSpec w;
       w.wave = checked_value_of<sph::WaveKind>(str_at(*c, "wave"));
@@ -1051,10 +1074,16 @@ sph::FluidSceneSpec build_fluid(const Node& n, const std::string& file) {
       f.vegetation_zones.push_back(z);
     } else if (tag == "wave_window") {
       sph::WaveWindowSceneSpec w;
+      w.source = checked_value_of<sph::WindowSource>(str_at(*c, "source"));
+      if (w.source == sph::WindowSource::Record) {
+        w.record_path = case_relative_path(file, trim(str_at(*c, "record")));
+        w.record_start = real_at(*c, "record_start");
+        w.piston_cutoff = optional_real<double>(*c, "piston_cutoff");
+      }
       w.order =
           int_at(*c, "order") == 1 ? sph::WindowWaveOrder::Linear : sph::WindowWaveOrder::Second;
-      w.height = real_at(*c, "height");
-      w.period = real_at(*c, "period");
+      w.height = optional_real<double>(*c, "height").value_or(0.0);
+      w.period = optional_real<double>(*c, "period").value_or(0.0);
       w.depth = optional_real<double>(*c, "depth");
       w.phase = real_at(*c, "phase");
       w.x0 = optional_real<double>(*c, "x0");

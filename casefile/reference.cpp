@@ -143,6 +143,8 @@ std::string format_reference_markdown() {
           if (r.kind == RuleDef::Kind::ExactlyOneOf && (r.a == a.name || r.b == a.name)) {
             req = "one of " + code(r.a) + " / " + code(r.b);
           }
+          if (r.kind == RuleDef::Kind::RequiredWhenWord && r.a == a.name)
+            req = "required with " + code(r.b + "=\"" + r.word + "\"");
         }
         out << "| " << code(a.name) << " | " << type_name(a.type) << " | "
             << (a.unit.empty() ? "-" : a.unit) << " | " << req << " | "

@@ -129,6 +129,12 @@ RuleDef only_when(std::string a, std::string b, E value) {
   return RuleDef{RuleDef::Kind::OnlyWhenWord, std::move(a), std::move(b), word_of(value), ""};
 }
 
+// Attribute `a` must be given when the word attribute `b` reads `value`'s word.
+template <class E>
+RuleDef required_when(std::string a, std::string b, E value) {
+  return RuleDef{RuleDef::Kind::RequiredWhenWord, std::move(a), std::move(b), word_of(value), ""};
+}
+
 // The Morison coefficients of a sub-resolution stem or a canopy (`when` opens each doc, e.g.
 // "model morison: "): the drag law of <hydrodynamics> (C_D = cd, or Luhar & Nepf's of kc)
 // and the added-mass coefficient; the rules that tie cd and kc to the drag law.
@@ -394,6 +400,32 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
   gauge.rules = {rule(K::UniqueAmongSiblings, "name", "")};
   s.push_back(gauge);
 
+  ElementDef nest;
+  nest.name = "nesting_record";
+  nest.parent = "fluid";
+  nest.occurs = Occurs::ZeroOrMore;
+  nest.doc =
+      "A nesting record written to <name>.h5 during the run (docs/WAVES.md, \"Nested "
+      "windows\"; layout: docs/OUTPUT.md): every 'interval' seconds the free-surface elevation "
+      "(as an elevation gauge reads it) of columns from 'start' to 'end' and the velocity (u, w) "
+      "at levels from the bed (the lo z of the first <tank>) to its top, both "
+      "'spacing' apart, NaN above the water. A finer <wave_window source=\"record\"> follows "
+      "it: a one-way nested window.";
+  nest.attrs = {
+      name_attr("Record name, unique among records; the file is <name>.h5."),
+      required(real("start", "m", Range{}, "x of the first column.")),
+      required(real("end", "m", Range{}, "x of the last column (> start).")),
+      required(real("spacing", "m", greater_than(0.0),
+                    "Distance between columns and between levels (e.g. the finer window's dp "
+                    "or dp/2 of this run).")),
+      real("y", "m", Range{}, "3D: y of the recorded plane. Absent: the domain's middle."),
+      required(real("interval", "s", greater_than(0.0),
+                    "Time between samples (the first step at or after each multiple); T/100 "
+                    "or less keeps the linear interpolation in time within 0.05 %.")),
+  };
+  nest.rules = {rule(K::UniqueAmongSiblings, "name", ""), rule(K::Less, "start", "end")};
+  s.push_back(nest);
+
   ElementDef out;
   out.name = "output";
   out.parent = "fluid";
@@ -562,14 +594,33 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
       "Stokes wave, theta = k (x - x0) - omega t + phase. The ends are the tank's walls, or "
       "periodic in x (the tank spanning a periodic domain a whole number of wavelengths long). "
       "In 3D the domain must be periodic in y and the tank at least 6 h wide. Ursell-number and "
-      "breaking (Miche) warnings as for the <wavemaker>. Not done: a current plus a wave, "
-      "JONSWAP seas.";
+      "breaking (Miche) warnings as for the <wavemaker>. source=\"record\": the target is a "
+      "coarser run's <nesting_record> instead (docs/WAVES.md, \"Nested windows\"): its "
+      "surface and velocity interpolated in x, z and t, hydrostatic pressure below its "
+      "surface, and pistons that follow its whole volume flux. Not done: a current plus a "
+      "wave, JONSWAP seas.";
   ww.attrs = {
+      with_default(word("source", words_of<sph::WindowSource>(),
+                        "stokes: the Stokes wave of order, height, period and phase; record: "
+                        "the nesting record 'record' of a coarser run."),
+                   word_of(window_defaults.source)),
+      text("record",
+           "source=\"record\": path of the coarser run's <nesting_record> file (<name>.h5), "
+           "relative to this case file's folder. It must cover the window's x range, its "
+           "depth and the run's end_time."),
+      with_default(real("record_start", "s", at_least(0.0),
+                        "source=\"record\": the record's time at the window's t = 0."),
+                   format_real(window_defaults.record_start)),
+      real("piston_cutoff", "Hz", greater_than(0.0),
+           "source=\"record\": the pistons follow the record's flux (bed to still level, its "
+           "mean taken out) without its components above this frequency (a piston moving at "
+           "a bound harmonic radiates a free one; the zones impose the bound ones). Absent: "
+           "1.5 times the frequency of the flux's largest component."),
       with_default(integer("order", between(1, false, 2, false),
                            "Target wave theory: 1, linear; 2, second-order Stokes."),
                    "2"),
-      required(real("height", "m", greater_than(0.0), "Wave height H.")),
-      required(real("period", "s", greater_than(0.0), "Wave period T.")),
+      real("height", "m", greater_than(0.0), "source=\"stokes\": wave height H."),
+      real("period", "s", greater_than(0.0), "source=\"stokes\": wave period T."),
       real("depth", "m", greater_than(0.0),
            "Still-water depth h above the tank's bed. Absent: the <fluid> h_swl."),
       with_default(
@@ -609,6 +660,16 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
                    format_int(window_defaults.piston_layers)),
   };
   ww.rules = {
+      required_when("height", "source", sph::WindowSource::Stokes),
+      required_when("period", "source", sph::WindowSource::Stokes),
+      only_when("height", "source", sph::WindowSource::Stokes),
+      only_when("period", "source", sph::WindowSource::Stokes),
+      only_when("phase", "source", sph::WindowSource::Stokes),
+      only_when("x0", "source", sph::WindowSource::Stokes),
+      required_when("record", "source", sph::WindowSource::Record),
+      only_when("record", "source", sph::WindowSource::Record),
+      only_when("record_start", "source", sph::WindowSource::Record),
+      only_when("piston_cutoff", "source", sph::WindowSource::Record),
       only_when("start", "ends", sph::WindowEnds::Pistons),
       only_when("end", "ends", sph::WindowEnds::Pistons),
       only_when("piston_layers", "ends", sph::WindowEnds::Pistons),
@@ -1098,6 +1159,9 @@ std::string rule_text(const ElementDef& owner, const RuleDef& rule) {
       break;
     case RuleDef::Kind::OnlyWhenWord:
       out = "'" + rule.a + "' only with " + rule.b + "=\"" + rule.word + "\"";
+      break;
+    case RuleDef::Kind::RequiredWhenWord:
+      out = "'" + rule.a + "' required with " + rule.b + "=\"" + rule.word + "\"";
       break;
     case RuleDef::Kind::Less:
       out = rule.a + " < " + rule.b;

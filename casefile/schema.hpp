@@ -55,6 +55,7 @@ struct RuleDef {
   enum class Kind {
     ExactlyOneOf,           // exactly one of attributes a, b is given
     OnlyWhenWord,           // attribute a may be given only when word attribute b == word
+    RequiredWhenWord,       // attribute a must be given when word attribute b == word
     Less,                   // attribute a < attribute b (reals)
     LessOrEqual,            // attribute a <= attribute b (reals)
     RequiresElement,        // element b must be present in the same parent
@@ -68,7 +69,7 @@ struct RuleDef {
   Kind kind;
   std::string a;
   std::string b;
-  std::string word;  // OnlyWhenWord
+  std::string word;  // OnlyWhenWord, RequiredWhenWord
   std::string why;   // short reason, appended to the error and the docs ("" = none)
 };
 

@@ -7,6 +7,7 @@ add_library(kelp_io
   sph_reader.cpp
   sample_output.cpp
   checkpoint.cpp
+  nesting_record.cpp
 )
 kelp_module(kelp_io io)
 target_include_directories(kelp_io SYSTEM PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})

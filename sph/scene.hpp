@@ -77,6 +77,18 @@ struct GaugeSceneSpec {
   int line = 0;
 };
 
+// A nesting record (<nesting_record>, docs/WAVES.md "Nested windows"): the free surface and
+// the velocity on an x-z grid, sampled by app/ and written to DIR/<name>.h5 for a finer
+// window to follow.
+struct NestingRecordSceneSpec {
+  std::string name;
+  double start = 0.0, end = 0.0;  // [m] the columns' x range
+  double spacing = 0.0;           // [m] between columns and between levels
+  std::optional<double> y;        // [m] 3D: the plane; absent: the domain's middle
+  double interval = 0.0;          // [s] between samples
+  int line = 0;
+};
+
 // Snapshot output of the fluid (HDF5 + XDMF): which particles a snapshot holds.
 enum class SnapshotParticles { All, Fluid };
 constexpr std::array<OptionWord<SnapshotParticles>, 2> option_words(SnapshotParticles) {
@@ -167,6 +179,7 @@ struct WaveWindowSceneSpec {
   // build_scene, e.g. app/, which owns files).
   std::string record_path;
   double record_start = 0.0;
+  std::optional<double> piston_cutoff;  // [Hz] absent: 1.5 x the flux's peak frequency
   std::shared_ptr<const RecordedWindowTarget> record;
   WindowWaveOrder order = WindowWaveOrder::Second;
   double height = 0.0;          // [m]
@@ -238,6 +251,7 @@ struct FluidSceneSpec {
   std::vector<BoundaryBoxSpec> boundary_boxes;
   std::vector<BoundaryCylinderSpec> cylinders;
   std::vector<GaugeSceneSpec> gauges;
+  std::vector<NestingRecordSceneSpec> nesting_records;
   FluidOutputSpec output;
   std::optional<WavemakerSceneSpec> wavemaker;
   std::vector<DampingZoneSceneSpec> damping_zones;

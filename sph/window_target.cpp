@@ -3,9 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include <unsupported/Eigen/FFT>
 
 namespace kelp::sph {
 
@@ -23,9 +26,82 @@ void require_increasing(const std::vector<double>& axis, const char* name) {
     }
   }
 }
+// The pistons' cutoff when none is given, as a multiple of the flux's peak frequency: between
+// a regular wave's first harmonic (kept whole) and its second (taken out).
+constexpr double kCutoffOverPeak = 1.5;
+// Half width of the low-pass's roll-off, as a fraction of the cutoff: 1.5 +- 0.3 times the
+// peak passes the first harmonic whole and takes out the second.
+constexpr double kRollOff = 0.2;
+
+// Zero-phase low-pass of a series q at times t (nearly uniform): resampled onto a uniform
+// grid, extended at both ends by its odd reflection (so that the ends join smoothly) tapered
+// to zero by a raised cosine (so that the extended series is periodic), its Fourier components
+// above `cutoff` [Hz] removed, and resampled back. cutoff <= 0: kCutoffOverPeak times the
+// frequency of the series' largest component (Hann-windowed). Returns the cutoff used.
+double low_pass(const std::vector<double>& t, std::vector<double>& q, double cutoff) {
+  constexpr double kPi = 3.14159265358979323846;
+  const std::size_t n = t.size();
+  const double dt = (t.back() - t.front()) / static_cast<double>(n - 1);
+  std::vector<double> uniform(n);
+  for (std::size_t k = 0, j = 0; k < n; ++k) {
+    const double tk = t.front() + static_cast<double>(k) * dt;
+    while (j + 2 < n && t[j + 1] < tk)
+      ++j;
+    const double f = std::clamp((tk - t[j]) / (t[j + 1] - t[j]), 0.0, 1.0);
+    uniform[k] = q[j] + f * (q[j + 1] - q[j]);
+  }
+  Eigen::FFT<double> fft;
+  std::vector<std::complex<double>> spectrum;
+  if (!(cutoff > 0)) {
+    std::vector<double> windowed(n);
+    for (std::size_t k = 0; k < n; ++k)
+      windowed[k] =
+          uniform[k] *
+          (0.5 - 0.5 * std::cos(2 * kPi * static_cast<double>(k) / static_cast<double>(n - 1)));
+    fft.fwd(spectrum, windowed);
+    std::size_t peak = 1;
+    for (std::size_t k = 1; k <= n / 2; ++k) {
+      if (std::abs(spectrum[k]) > std::abs(spectrum[peak]))
+        peak = k;
+    }
+    cutoff = kCutoffOverPeak * static_cast<double>(peak) / (static_cast<double>(n) * dt);
+  }
+  // [tapered odd reflection at the start | the series | tapered odd reflection at the end]
+  std::vector<double> padded(3 * n - 2);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double taper =
+        0.5 + 0.5 * std::cos(kPi * static_cast<double>(k) / static_cast<double>(n - 1));
+    padded[n - 1 + k] = uniform[k];
+    padded[n - 1 - k] = taper * (2 * uniform.front() - uniform[k]);
+    padded[2 * n - 2 + k] = taper * (2 * uniform.back() - uniform[n - 1 - k]);
+  }
+  padded[n - 1] = uniform.front();
+  padded[2 * n - 2] = uniform.back();
+  fft.fwd(spectrum, padded);
+  const std::size_t m = padded.size();
+  const double df = 1.0 / (static_cast<double>(m) * dt);
+  // A raised-cosine roll-off from (1 - w) cutoff (gain 1) to (1 + w) cutoff (gain 0): a brick
+  // wall rings over the whole series for a record a few periods long.
+  for (std::size_t k = 1; k < m; ++k) {
+    const double f = static_cast<double>(std::min(k, m - k)) * df / cutoff;
+    const double x = std::clamp((f - (1 - kRollOff)) / (2 * kRollOff), 0.0, 1.0);
+    spectrum[k] *= 0.5 + 0.5 * std::cos(kPi * x);
+  }
+  std::vector<double> filtered;
+  fft.inv(filtered, spectrum);
+  for (std::size_t j = 0, k = 0; j < n; ++j) {
+    const double x = (t[j] - t.front()) / dt;
+    while (k + 2 < n && static_cast<double>(k + 1) < x)
+      ++k;
+    const double f = std::clamp(x - static_cast<double>(k), 0.0, 1.0);
+    q[j] = filtered[n - 1 + k] + f * (filtered[n + k] - filtered[n - 1 + k]);
+  }
+  return cutoff;
+}
 }  // namespace
 
-RecordedWindowTarget::RecordedWindowTarget(WindowRecordSamples samples, double offset)
+RecordedWindowTarget::RecordedWindowTarget(WindowRecordSamples samples, double offset,
+                                           double piston_cutoff)
     : s_(std::move(samples)), offset_(offset) {
   require_increasing(s_.x, "x");
   require_increasing(s_.z, "z");
@@ -62,22 +138,44 @@ RecordedWindowTarget::RecordedWindowTarget(WindowRecordSamples samples, double o
         u[j] = u[wet];
         w[j] = w[wet];
       }
-      // Q = integral of u dz from the bed to the surface.
+      // Q = integral of u dz from the bed to the still water level.
       double q = 0.0;
-      for (std::size_t j = 0; j + 1 < nz && s_.z[j] < top; ++j) {
-        const double z1 = std::min(s_.z[j + 1], top);
+      const double still = s_.depth;
+      for (std::size_t j = 0; j + 1 < nz && s_.z[j] < still; ++j) {
+        const double z1 = std::min(s_.z[j + 1], still);
         const double f = (z1 - s_.z[j]) / (s_.z[j + 1] - s_.z[j]);
         const double u1 = u[j] + f * (u[j + 1] - u[j]);
         q += 0.5 * (u[j] + u1) * (z1 - s_.z[j]);
       }
-      if (top > s_.z.back())
-        q += u[nz - 1] * (top - s_.z.back());
+      if (still > s_.z.back())
+        q += u[nz - 1] * (still - s_.z.back());
       flux_[c] = q;
-      if (n > 0) {
-        volume_[c] = volume_[c - nx] + 0.5 * (flux_[c - nx] + q) * (s_.t[n] - s_.t[n - 1]);
-      }
     }
   }
+  // The mean flux of each column over the record (trapezoids) is taken out: a window closed
+  // by pistons cannot pass a net transport, and a record's mean flux (a closed recording
+  // window's zones drive one, a flume's return current cancels it) would walk them off. Then
+  // the harmonics above the cutoff: a piston moving at them radiates free waves that the zones
+  // do not take out (docs/WAVES.md); the zones impose the bound ones.
+  const double span = s_.t.back() - s_.t.front();
+  std::vector<double> column(nt);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < nx; ++i) {
+    double mean = 0.0;
+    for (std::size_t n = 1; n < nt; ++n)
+      mean += 0.5 * (flux_[n * nx + i] + flux_[(n - 1) * nx + i]) * (s_.t[n] - s_.t[n - 1]);
+    mean /= span;
+    for (std::size_t n = 0; n < nt; ++n)
+      column[n] = flux_[n * nx + i] - mean;
+    lowest = std::min(lowest, low_pass(s_.t, column, piston_cutoff));
+    for (std::size_t n = 0; n < nt; ++n) {
+      const std::size_t c = n * nx + i;
+      flux_[c] = column[n];
+      if (n > 0)
+        volume_[c] = volume_[c - nx] + 0.5 * (flux_[c - nx] + flux_[c]) * (s_.t[n] - s_.t[n - 1]);
+    }
+  }
+  cutoff_ = lowest;
 }
 
 std::pair<std::size_t, double> RecordedWindowTarget::locate(const std::vector<double>& axis,

@@ -45,16 +45,18 @@ using kelp::WindowRecordSamples;
 
 // The recorded field, interpolated linearly in t and bilinearly in (x, z) (clamped at the
 // grid's edges). Above the last wet level of a column the velocity is that level's. The
-// pressure is hydrostatic below the local surface, rho0 g (surface - z). The piston flux is
-// the record's whole volume flux, Q = integral of u from the bed to the surface (trapezoids,
-// the top cell cut at the surface), linear in t between samples, so that piston_volume (its
-// exact integral) keeps the nested window's volume equal to the recording run's between
-// the faces. Time t of the window is record time t + offset.
+// pressure is hydrostatic below the local surface, rho0 g (surface - z). The piston flux
+// follows the linear flux of the Stokes window: the record's Q = integral of u from the bed to
+// the still water level (trapezoids), less its mean over the record (a window closed by
+// pistons passes no net transport), low-passed at `piston_cutoff` [Hz] (<= 0: 1.5 times the
+// frequency of each column's largest flux component, between a regular wave's first and
+// second harmonics); linear in t between samples, and piston_volume is its exact integral.
+// Time t of the window is record time t + offset.
 class RecordedWindowTarget : public WindowTarget {
  public:
   // Throws std::invalid_argument for fewer than 2 samples along an axis, axes not increasing,
   // array sizes that do not match or a column without water.
-  RecordedWindowTarget(WindowRecordSamples samples, double offset);
+  RecordedWindowTarget(WindowRecordSamples samples, double offset, double piston_cutoff = 0);
 
   double depth() const override { return s_.depth; }
   double eta(double x, double t) const override;
@@ -71,6 +73,7 @@ class RecordedWindowTarget : public WindowTarget {
   double first_time() const { return s_.t.front() - offset_; }
   double last_time() const { return s_.t.back() - offset_; }
   const WindowRecordSamples& samples() const { return s_; }
+  double piston_cutoff() const { return cutoff_; }  // [Hz] the lowest used over the columns
 
  private:
   // Bracketing index and weight along an increasing axis (clamped).
@@ -80,6 +83,7 @@ class RecordedWindowTarget : public WindowTarget {
 
   WindowRecordSamples s_;
   double offset_;
+  double cutoff_ = 0;
   std::vector<double> flux_;    // Q at each sample, nt x nx [m^2/s]
   std::vector<double> volume_;  // its integral from the first sample, nt x nx [m^2]
 };
