@@ -195,6 +195,25 @@ void print_fluid_info(const casefile::CaseSpec& spec, std::ostream& out) {
     fluid_info<2>(spec, out);
   else
     fluid_info<3>(spec, out);
+  print_canopy_info(spec, out);
+}
+
+void print_canopy_info(const casefile::CaseSpec& spec, std::ostream& out) {
+  for (const casefile::CanopySpec& c : spec.canopies) {
+    const casefile::CanopyLayoutSpec& l = c.layout;
+    const std::string& first = spec.stems.at(c.first_stem).rod.name;
+    const std::string& last = spec.stems.at(c.first_stem + c.stems - 1).rod.name;
+    const double asked = c.density ? *c.density : 1.0 / (l.spacing * l.spacing);
+    out << std::setprecision(6) << "  <canopy name=\"" << c.name << "\"> line " << c.line << ": "
+        << c.stems << " stems " << first << " .. " << last << ", " << word_of(l.arrangement)
+        << (c.density ? ", spacing 1/sqrt(density) = " : ", spacing ") << l.spacing << " m";
+    if (l.arrangement == casefile::CanopyArrangement::Random)
+      out << ", seed " << l.seed << ", min_gap " << l.min_gap << " m";
+    out << ", region x " << l.lo.x() << " .. " << l.hi.x() << " m, y " << l.lo.y() << " .. "
+        << l.hi.y() << " m (" << c.area() << " m^2)\n"
+        << "    density asked " << asked << " 1/m^2, realised " << c.realised_density()
+        << " 1/m^2 -> " << c.name << ".csv\n";
+  }
 }
 
 }  // namespace kelp::app

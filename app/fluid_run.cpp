@@ -193,6 +193,7 @@ constexpr const char* kGaugeState = "gauges";
 constexpr const char* kFluidOutputState = "output/fluid";
 constexpr const char* kStemOutputState = "output/stems";
 constexpr const char* kCouplingOutputState = "output/coupling";
+constexpr const char* kCanopyOutputState = "output/canopies";
 std::string piston_state(const std::string& side) {
   return "piston_" + side;
 }
@@ -310,6 +311,7 @@ class FluidScene : public RunScene {
         }
         written_records_.push_back(0);
       }
+      canopy_output_ = open_canopy_output(spec, options.output_dir, resume, kCanopyOutputState);
     }
     after_step_ = std::make_shared<AfterStep<D>>(*gauges_);
     sim_->add_modifier(after_step_);
@@ -339,6 +341,8 @@ class FluidScene : public RunScene {
         coupling.csv_bytes.push_back(csv->bytes());
       save_resume_point(w, kCouplingOutputState, coupling);
     }
+    if (canopy_output_)
+      save_resume_point(w, kCanopyOutputState, canopy_output_->resume_point());
   }
 
   void print_header(std::ostream& log) const {
@@ -399,6 +403,8 @@ class FluidScene : public RunScene {
       stem_frames.push_back(stem_frame(*c.stem.chain));
     write_coupling_rows();
     stem_output_->write_frame(sim_->time(), stem_frames);
+    if (canopy_output_)
+      canopy_output_->write_frame(sim_->time(), stem_frames);
     for (const CaseStem& c : assembly_.stems) {
       const std::string bad = non_finite_state(c.stem, sim_->time());
       if (!bad.empty())
@@ -437,6 +443,8 @@ class FluidScene : public RunScene {
       stem_output_->set_status(status);
       stem_output_->close();
     }
+    if (canopy_output_)
+      canopy_output_->close();
   }
 
   void summarise(RunSummary& summary) const override {
@@ -497,6 +505,8 @@ class FluidScene : public RunScene {
       log << ", results.h5, results.xmf";
     for (const CaseStem& c : assembly_.stems)
       log << ", " << c.stem.name << "_tip.csv, " << c.stem.name << "_coupling.csv";
+    for (const casefile::CanopySpec& c : spec_.canopies)
+      log << ", " << c.name << ".csv";
     log << ")\n";
   }
 
@@ -540,6 +550,7 @@ class FluidScene : public RunScene {
   std::unique_ptr<io::SphOutput> output_;
   std::unique_ptr<GaugeRecorder<D>> gauges_;
   std::unique_ptr<io::RunOutput> stem_output_;
+  std::unique_ptr<io::CanopyOutput> canopy_output_;  // <canopy>.csv; null without canopies
   std::vector<std::unique_ptr<io::CsvTable>> coupling_csv_;
   std::vector<std::size_t> written_records_;
   std::shared_ptr<AfterStep<D>> after_step_;
@@ -547,7 +558,7 @@ class FluidScene : public RunScene {
 
 template <int D>
 RunSummary run_fluid(const casefile::CaseSpec& spec, const RunOptions& options) {
-  check_open_file_limit(spec.file, spec.stems.size(), 2);
+  check_open_file_limit(spec, 2);
   FluidScene<D> scene(spec, options);
   if (options.progress)
     scene.print_header(*options.progress);

@@ -21,6 +21,10 @@ RunSummary run_fluid_case(const casefile::CaseSpec& spec, const RunOptions& opti
 // memory and output size estimates, the gauges. Throws casefile::CaseError.
 void print_fluid_info(const casefile::CaseSpec& spec, std::ostream& out);
 
+// Prints what `kelp info CASE.xml` shows for each <canopy> (any scene): the stems generated and
+// their names, the arrangement, the spacing, the region, the density asked and realised.
+void print_canopy_info(const casefile::CaseSpec& spec, std::ostream& out);
+
 // OpenMP threads for the fluid (n >= 1); without a call, OMP_NUM_THREADS decides.
 void set_threads(int n);
 

@@ -27,8 +27,7 @@ constexpr double kMaxStartFlowFraction = 0.2;
 std::string coupling_where(const casefile::CaseSpec& spec, const casefile::StemCaseSpec& stem) {
   const int line = stem.coupling.line > 0 ? stem.coupling.line : stem.line;
   return spec.file + ":" + std::to_string(line) + ": " +
-         (stem.coupling.line > 0 ? "<coupling> in " : "") + "<stem name=\"" + stem.rod.name +
-         "\">: ";
+         (stem.coupling.line > 0 ? "<coupling> in " : "") + casefile::stem_label(stem) + ": ";
 }
 
 template <int D>
@@ -55,8 +54,8 @@ std::vector<CaseStem> attach_case_stems(const casefile::CaseSpec& spec, sph::Sce
       const double lo = z.start + z.zone, hi = z.end - z.zone, x = stem.rod.base.x();
       if (x < lo || x > hi) {
         throw casefile::CaseError(
-            spec.file + ":" + std::to_string(stem.line) + ": <stem name=\"" + stem.rod.name +
-            "\">: attribute 'base' has x = " + casefile::format_real(x) +
+            spec.file + ":" + std::to_string(stem.line) + ": " + casefile::stem_label(stem) +
+            ": attribute 'base' has x = " + casefile::format_real(x) +
             " m, outside the wave window's free interior [" + casefile::format_real(lo) + ", " +
             casefile::format_real(hi) + "] m (the <wave_window> at line " +
             std::to_string(spec.fluid->wave_window->line) +
@@ -236,9 +235,8 @@ std::vector<std::string> coupled_stem_warnings(const casefile::CaseSpec& spec,
     const double segment = stem.rod.length / stem.rod.segments;
     if (segment < kMinSegmentLayers * dp * (1.0 - 1e-9)) {
       std::ostringstream w;
-      w << "<stem name=\"" << stem.rod.name << "\"> (line " << stem.line << "): segments of "
-        << segment << " m are shorter than " << kMinSegmentLayers
-        << " dp = " << kMinSegmentLayers * dp
+      w << casefile::stem_label(stem) << " (line " << stem.line << "): segments of " << segment
+        << " m are shorter than " << kMinSegmentLayers << " dp = " << kMinSegmentLayers * dp
         << " m, so each carries one layer of particles and the fluid "
         << "holds its rocking poorly (at dp = 0.025 m the 10-segment reference stem folds in "
            "waves, 5 segments do not; docs/COUPLING.md); use segments <= "
@@ -256,7 +254,7 @@ std::vector<std::string> coupled_stem_warnings(const casefile::CaseSpec& spec,
         const double quiet_phase = std::remainder(
             spec.fluid->wave_window->phase + 0.5 * M_PI - wave.phase(x, 0.0), 2 * M_PI);
         std::ostringstream w;
-        w << std::setprecision(4) << "<stem name=\"" << stem.rod.name << "\"> (line " << stem.line
+        w << std::setprecision(4) << casefile::stem_label(stem) << " (line " << stem.line
           << ") starts at rest where the <wave_window>'s water moves at u = " << u0
           << " m/s at mid-stem (amplitude " << amplitude
           << " m/s): an impulsive start, whose fluid force in the first steps is many times the "

@@ -131,6 +131,20 @@ StemChain build_stem_chain(const casefile::CaseSpec& spec, const casefile::StemC
   return run;
 }
 
+std::unique_ptr<io::CanopyOutput> open_canopy_output(const casefile::CaseSpec& spec,
+                                                     const std::string& dir,
+                                                     const StateReader* resume,
+                                                     const std::string& state) {
+  if (spec.canopies.empty())
+    return nullptr;
+  std::vector<io::CanopyOutputInfo> infos;
+  for (const casefile::CanopySpec& c : spec.canopies)
+    infos.push_back({c.name, c.first_stem, c.stems});
+  if (resume)
+    return std::make_unique<io::CanopyOutput>(dir, infos, resume_point(*resume, state));
+  return std::make_unique<io::CanopyOutput>(dir, infos);
+}
+
 io::StemOutputInfo stem_output_info(const casefile::StemCaseSpec& stem) {
   io::StemOutputInfo info;
   info.name = stem.rod.name;

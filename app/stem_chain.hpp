@@ -13,6 +13,7 @@
 #include "app/run_loop.hpp"
 #include "casefile/case_spec.hpp"
 #include "hydro/flow_field.hpp"
+#include "io/canopy_output.hpp"
 #include "io/run_output.hpp"
 #include "multibody/chain_system.hpp"
 
@@ -33,6 +34,13 @@ StemChain build_stem_chain(const casefile::CaseSpec& spec, const casefile::StemC
                            const std::shared_ptr<const hydro::FlowField>& flow,
                            const std::function<void(mb::ChainSystem&)>& extra_loads = {},
                            const std::function<void(mb::ChainModel&)>& adjust_model = {});
+
+// The case's canopy tables (DIR/<canopy>.csv, io/canopy_output.hpp); null when it has no
+// <canopy>. Resuming (`resume` not null): cut to the lengths its checkpoint entry `state` holds.
+std::unique_ptr<io::CanopyOutput> open_canopy_output(const casefile::CaseSpec& spec,
+                                                     const std::string& dir,
+                                                     const StateReader* resume,
+                                                     const std::string& state);
 
 // What results.h5 records about a stem, and one output frame of its chain.
 io::StemOutputInfo stem_output_info(const casefile::StemCaseSpec& stem);

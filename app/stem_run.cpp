@@ -18,6 +18,7 @@ namespace {
 // Checkpoint entries of the scene.
 constexpr const char* kTimeState = "stems_time";
 constexpr const char* kOutputState = "output/stems";
+constexpr const char* kCanopyOutputState = "output/canopies";
 std::string stem_state(const std::string& name) {
   return "stems/" + name;
 }
@@ -46,6 +47,8 @@ class StemScene : public RunScene {
     } else {
       output_ = std::make_unique<io::RunOutput>(options.output_dir, spec.name, infos);
     }
+    canopy_output_ =
+        open_canopy_output(spec, options.output_dir, options.resume, kCanopyOutputState);
   }
 
   void save_state(StateWriter& w) override {
@@ -53,6 +56,8 @@ class StemScene : public RunScene {
     for (const StemChain& s : stems_)
       s.chain->save_state(w, stem_state(s.name));
     save_resume_point(w, kOutputState, output_->resume_point());
+    if (canopy_output_)
+      save_resume_point(w, kCanopyOutputState, canopy_output_->resume_point());
   }
 
   bool is_static() const { return spec_.run.mode == casefile::RunSpec::Mode::Static; }
@@ -81,6 +86,8 @@ class StemScene : public RunScene {
     for (const StemChain& s : stems_)
       frames.push_back(stem_frame(*s.chain));
     output_->write_frame(t_, frames);
+    if (canopy_output_)
+      canopy_output_->write_frame(t_, frames);
   }
 
   // The largest motion measure of the stems (static relaxation).
@@ -115,6 +122,8 @@ class StemScene : public RunScene {
   void close(const std::string& status) override {
     output_->set_status(status);
     output_->close();
+    if (canopy_output_)
+      canopy_output_->close();
   }
 
   void summarise(RunSummary& summary) const override {
@@ -136,6 +145,8 @@ class StemScene : public RunScene {
     out << "kelp: results in " << options_.output_dir << "/ (results.h5, results.xmf";
     for (const StemChain& stem : stems_)
       out << ", " << stem.name << "_tip.csv";
+    for (const casefile::CanopySpec& c : spec_.canopies)
+      out << ", " << c.name << ".csv";
     out << ")\n";
   }
 
@@ -150,13 +161,14 @@ class StemScene : public RunScene {
   const RunOptions& options_;
   std::vector<StemChain> stems_;
   std::unique_ptr<io::RunOutput> output_;
+  std::unique_ptr<io::CanopyOutput> canopy_output_;  // <canopy>.csv; null without canopies
   double t_ = 0.0;
 };
 
 }  // namespace
 
 RunSummary run_case(const casefile::CaseSpec& spec, const RunOptions& options) {
-  check_open_file_limit(spec.file, spec.stems.size(), 1);
+  check_open_file_limit(spec, 1);
   StemScene scene(spec, options);
   if (options.progress)
     scene.print_header(*options.progress);

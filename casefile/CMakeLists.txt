@@ -1,6 +1,7 @@
 # kelp_casefile: schema-driven XML case parser (tinyxml2), --set overrides, format docs.
 add_library(kelp_casefile
   schema.cpp
+  canopy_layout.cpp
   parser.cpp
   reference.cpp
 )

@@ -35,7 +35,7 @@ using tinyxml2::XMLDocument;
 using tinyxml2::XMLElement;
 using tinyxml2::XMLNode;
 
-using Value = std::variant<double, long, Eigen::Vector3d, std::string>;
+using Value = std::variant<double, long, Eigen::Vector3d, Eigen::Vector2d, std::string>;
 
 std::string trim(const std::string& s) {
   const char* ws = " \t\r\n";
@@ -150,27 +150,33 @@ std::string parse_value(const AttrDef& def, const std::string& raw, Value& out) 
       out = v;
       return "";
     }
+    case AttrType::Vector2:
     case AttrType::Vector3: {
+      const std::size_t needed = def.type == AttrType::Vector2 ? 2 : 3;
       std::istringstream in(s);
-      std::vector<std::string> tokens;  // the first three; the others only counted
+      std::vector<std::string> tokens;  // the first `needed`; the others only counted
       std::size_t count = 0;
       for (std::string t; in >> t; ++count) {
-        if (tokens.size() < 3)
+        if (tokens.size() < needed)
           tokens.push_back(t);
       }
-      if (count != 3) {
-        return "has " + std::to_string(count) + " component" + (count == 1 ? "" : "s") +
-               " (3 needed)";
+      if (count != needed) {
+        return "has " + std::to_string(count) + " component" + (count == 1 ? "" : "s") + " (" +
+               std::to_string(needed) + " needed)";
       }
-      Eigen::Vector3d v;
-      for (int i = 0; i < 3; ++i) {
+      Eigen::Vector3d v = Eigen::Vector3d::Zero();
+      for (std::size_t i = 0; i < needed; ++i) {
         double c = 0.0;
-        const std::string problem = parse_real_token(tokens[static_cast<std::size_t>(i)], c);
+        const std::string problem = parse_real_token(tokens[i], c);
         if (!problem.empty()) {
-          return "has component " + std::to_string(i + 1) + " '" +
-                 clip(tokens[static_cast<std::size_t>(i)]) + "' that " + problem;
+          return "has component " + std::to_string(i + 1) + " '" + clip(tokens[i]) + "' that " +
+                 problem;
         }
-        v[i] = c;
+        v[static_cast<Eigen::Index>(i)] = c;
+      }
+      if (def.type == AttrType::Vector2) {
+        out = Eigen::Vector2d(v.x(), v.y());
+        return "";
       }
       if (def.nonzero && v.norm() == 0.0)
         return "is the zero vector";
@@ -261,6 +267,9 @@ std::string value_key(const Value& v) {
     std::string operator()(long x) const { return std::to_string(x); }
     std::string operator()(const Eigen::Vector3d& x) const {
       return format_exact(x.x()) + " " + format_exact(x.y()) + " " + format_exact(x.z());
+    }
+    std::string operator()(const Eigen::Vector2d& x) const {
+      return format_exact(x.x()) + " " + format_exact(x.y());
     }
     std::string operator()(const std::string& x) const { return x; }
     static std::string format_exact(double x) {
@@ -513,9 +522,18 @@ class Validator {
         }
         case RuleDef::Kind::RequiresElement: {
           const XMLElement* parent = n.xml->Parent() ? n.xml->Parent()->ToElement() : nullptr;
-          if (parent != nullptr && parent->FirstChildElement(r.b.c_str()) == nullptr) {
+          if (parent == nullptr)
+            break;
+          std::istringstream names(r.b);
+          std::vector<std::string> wanted;
+          bool present = false;
+          for (std::string name; names >> name;) {
+            wanted.push_back(angle(name));
+            present = present || parent->FirstChildElement(name.c_str()) != nullptr;
+          }
+          if (!present) {
             fail(n.line, label,
-                 "requires a " + angle(r.b) + " element in " + angle(parent->Name()) +
+                 "requires a " + join(wanted, " or ") + " element in " + angle(parent->Name()) +
                      ", which is missing" + (r.why.empty() ? "" : " (" + r.why + ")"));
           }
           break;
@@ -743,15 +761,19 @@ long int_at(const Node& n, const std::string& a) {
 const Eigen::Vector3d& vec_at(const Node& n, const std::string& a) {
   return std::get<Eigen::Vector3d>(n.values.at(a));
 }
+const Eigen::Vector2d& vec2_at(const Node& n, const std::string& a) {
+  return std::get<Eigen::Vector2d>(n.values.at(a));
+}
 const std::string& str_at(const Node& n, const std::string& a) {
   return std::get<std::string>(n.values.at(a));
 }
 
-StemCaseSpec build_stem(const Node& n) {
+// A <stem>, or a canopy's template <stem> (`name` "" until each generated stem is named).
+StemCaseSpec build_stem(const Node& n, const std::string& name) {
   StemCaseSpec s;
   s.line = n.line;
   mb::RodSpec& r = s.rod;
-  r.name = str_at(n, "name");
+  r.name = name;
   r.length = real_at(n, "length");
   r.section.diameter = real_at(n, "diameter");
   r.youngs_modulus = real_at(n, "youngs_modulus");
@@ -865,8 +887,35 @@ std::string node_label(const Node& n) {
     label += " name=\"" + clip(std::get<std::string>(n.values.at("name"))) + "\"";
   label += ">";
   if (n.parent != nullptr && n.parent->parent != nullptr)
-    label += " in <" + n.parent->def->name + ">";
+    label += " in " + node_label(*n.parent);
   return label;
+}
+
+// The line of attribute `a` of `n`; its element's when the attribute is absent or overridden.
+int attr_line(const Node& n, const std::string& a) {
+  const XMLAttribute* xa = n.xml->FindAttribute(a.c_str());
+  return xa != nullptr && xa->GetLineNum() > 0 ? xa->GetLineNum() : n.line;
+}
+
+// The template <stem> of a <canopy> (the schema requires exactly one).
+const Node& template_of(const Node& canopy) {
+  for (const auto& c : canopy.children) {
+    if (c->def->name == "stem")
+      return *c;
+  }
+  throw std::logic_error("casefile: a <canopy> without its template <stem>");
+}
+
+// The <stem> nodes of a case: each explicit one and each canopy's template.
+std::vector<const Node*> stem_nodes_of(const Node& root) {
+  std::vector<const Node*> out;
+  for (const auto& c : root.children) {
+    if (c->def->name == "stem")
+      out.push_back(c.get());
+    else if (c->def->name == "canopy")
+      out.push_back(&template_of(*c));
+  }
+  return out;
 }
 
 // A 2D scene lies in the x-z plane: every given vector of the fluid subtree (and the gravity)
@@ -1088,9 +1137,7 @@ void check_stem_coupling(const Node& root, const std::string& file) {
     if (c->def->name == "fluid")
       fluid = c.get();
   }
-  for (const auto& c : root.children) {
-    if (c->def->name != "stem")
-      continue;
+  for (const Node* c : stem_nodes_of(root)) {
     const std::string label = node_label(*c);
     if (fluid != nullptr && int_at(*fluid, "dimension") == 2) {
       spec_fail(file, c->line, label,
@@ -1235,12 +1282,14 @@ void check_stem_in_domain(const Node& stem, const StemCaseSpec& s, const Node& d
     if (!base_out && !tip_out)
       continue;
     const std::string attr = base_out ? "base" : "length";
-    const XMLAttribute* xa = stem.xml->FindAttribute(attr.c_str());
-    const int line = xa != nullptr && xa->GetLineNum() > 0 ? xa->GetLineNum() : stem.line;
     const double at = base_out ? base[k] : tip[k];
-    spec_fail(file, line, node_label(stem),
-              "attribute '" + attr + "' = '" + clip(stem.raw.at(attr)) +
-                  "' puts the coupled stem's " + (base_out ? "base" : "tip") + " at " + axis[k] +
+    // A generated stem: its canopy's region put it there.
+    const std::string cause = s.canopy.empty()
+                                  ? "attribute '" + attr + "' = '" + clip(stem.raw.at(attr)) + "'"
+                                  : "the canopy's region (base " + format_real(base.x()) + " " +
+                                        format_real(base.y()) + " " + format_real(base.z()) + " m)";
+    spec_fail(file, s.canopy.empty() ? attr_line(stem, attr) : stem.parent->line, stem_label(s),
+              cause + " puts the coupled stem's " + (base_out ? "base" : "tip") + " at " + axis[k] +
                   " = " + format_real(at) + " m (envelope radius " + format_real(radius) +
                   " m), outside the fluid <domain> "
                   "(line " +
@@ -1250,11 +1299,154 @@ void check_stem_in_domain(const Node& stem, const StemCaseSpec& s, const Node& d
   }
 }
 
+// The names of the generated stems of a canopy of `count`: NAME_000, NAME_001, ... (as many
+// digits as the largest index needs, at least three).
+std::string generated_stem_name(const std::string& canopy, std::size_t index, std::size_t count) {
+  constexpr std::size_t kMinDigits = 3;
+  const std::size_t digits = std::max(kMinDigits, std::to_string(count > 0 ? count - 1 : 0).size());
+  std::string number = std::to_string(index);
+  number.insert(0, digits - std::min(digits, number.size()), '0');
+  return canopy + "_" + number;
+}
+
+// A <canopy>: its template's figures and the layout's checked (overlap, room, count before
+// anything is allocated), its stems generated (casefile/canopy_layout.hpp) and appended to
+// spec.stems (stem_nodes: the template for each) and its CanopySpec to spec.canopies.
+void build_canopy(const Node& n, const std::string& file, CaseSpec& spec,
+                  std::vector<const Node*>& stem_nodes) {
+  const Node& tmpl = template_of(n);
+  const std::string label = node_label(n);
+  CanopySpec c;
+  c.name = str_at(n, "name");
+  c.line = n.line;
+  StemCaseSpec stem = build_stem(tmpl, "");
+  stem.canopy = c.name;
+  check_stem_figures(tmpl, stem, file);
+
+  CanopyLayoutSpec& layout = c.layout;
+  layout.lo = vec2_at(n, "lo");
+  layout.hi = vec2_at(n, "hi");
+  layout.arrangement = checked_value_of<CanopyArrangement>(str_at(n, "arrangement"));
+  layout.diameter = stem.rod.section.diameter;
+  layout.min_gap = real_at(n, "min_gap");
+  layout.seed = static_cast<std::uint64_t>(int_at(n, "seed"));
+  const char* axis = "xy";
+  for (int k = 0; k < 2; ++k) {
+    if (layout.hi[k] > layout.lo[k])
+      continue;
+    spec_fail(file, attr_line(n, "hi"), label,
+              "attribute 'hi' = '" + clip(n.raw.at("hi")) + "' is not above 'lo' = '" +
+                  clip(n.raw.at("lo")) + "' in " + axis[k] +
+                  ": the region has zero area; allowed: hi > lo in x and in y");
+  }
+  if (n.given("density")) {
+    c.density = real_at(n, "density");
+    layout.spacing = 1.0 / std::sqrt(*c.density);
+  } else {
+    layout.spacing = real_at(n, "spacing");
+  }
+  const std::string given = c.density ? "density" : "spacing";
+  const std::string quote =
+      "attribute '" + given + "' = '" + clip(n.raw.at(given)) + "' " + (c.density ? "1/m^2" : "m");
+  const std::string diameter = "the stem diameter " + format_real(layout.diameter) +
+                               " m (<stem> at line " + std::to_string(tmpl.line) + ")";
+  const double area = c.area();
+  const double asked = 1.0 / (layout.spacing * layout.spacing);  // [1/m^2]
+  const double max_density = canopy_max_density(layout);
+  const bool random = layout.arrangement == CanopyArrangement::Random;
+  if (random && asked > max_density) {
+    spec_fail(
+        file, attr_line(n, given), label,
+        quote + " asks for " + format_real(asked) + " stems per m^2, more than fit: " + diameter +
+            " with surfaces min_gap = " + format_real(layout.min_gap) + " m apart pack at most " +
+            format_real(max_density) + " per m^2 (hexagonal packing), random placement about " +
+            format_real(kRandomJammingFraction * max_density) + "; allowed: density < " +
+            format_real(kRandomJammingFraction * max_density) + " 1/m^2");
+  }
+  if (!random && !(layout.spacing > layout.diameter)) {
+    spec_fail(file, attr_line(n, given), label,
+              quote +
+                  (c.density ? " gives a lattice spacing 1/sqrt(density) = " +
+                                   format_real(layout.spacing) + " m, not larger than "
+                             : " is not larger than ") +
+                  diameter + ": neighbouring stems would overlap; allowed: " +
+                  (c.density ? "density < 1/diameter^2 = " + format_real(max_density) + " 1/m^2"
+                             : "spacing > " + format_real(layout.diameter) + " m"));
+  }
+  const double count = canopy_stem_count(layout);
+  if (count > kMaxCanopyStems) {
+    spec_fail(file, attr_line(n, given), label,
+              quote + " over the region's " + format_real(area) + " m^2 asks for " +
+                  format_real(count) + " stems, more than the limit of " +
+                  format_real(kMaxCanopyStems) + " per canopy; allowed: at most " +
+                  format_real(kMaxCanopyStems) +
+                  " stems (a lower density, a larger spacing, a "
+                  "smaller region or several canopies)");
+  }
+  if (count < 1.0) {
+    spec_fail(file, attr_line(n, given), label,
+              quote + " over the region's " + format_real(area) + " m^2 gives round(" +
+                  format_real(asked) + " * " + format_real(area) +
+                  ") = 0 stems; allowed: density * area >= 0.5");
+  }
+  const std::vector<Eigen::Vector2d> positions = canopy_positions(layout);
+  if (static_cast<double>(positions.size()) < count) {
+    spec_fail(file, attr_line(n, given), label,
+              "arrangement 'random' placed " + std::to_string(positions.size()) + " of the " +
+                  format_real(count) + " stems asked (" + quote + ", " + format_real(asked) +
+                  " per m^2 over " + format_real(area) + " m^2) before a stem found no room in " +
+                  std::to_string(kRandomAttemptsPerStem) + " tries; " + diameter +
+                  " with surfaces min_gap = " + format_real(layout.min_gap) +
+                  " m apart fit at most " + format_real(max_density) +
+                  " per m^2 (hexagonal packing), random placement about " +
+                  format_real(kRandomJammingFraction * max_density) + " (" +
+                  format_real(std::floor(kRandomJammingFraction * max_density * area)) +
+                  " stems here); allowed: a lower density, a smaller min_gap or a larger region");
+  }
+  c.first_stem = spec.stems.size();
+  c.stems = positions.size();
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    StemCaseSpec s = stem;
+    s.rod.name = generated_stem_name(c.name, i, positions.size());
+    s.rod.base.x() = positions[i].x();
+    s.rod.base.y() = positions[i].y();
+    spec.stems.push_back(std::move(s));
+    stem_nodes.push_back(&tmpl);
+  }
+  spec.canopies.push_back(std::move(c));
+}
+
+// Every stem's name, explicit or generated, names one stem (its output files).
+void check_unique_stem_names(const CaseSpec& spec, const std::string& file) {
+  std::map<std::string, const StemCaseSpec*> seen;
+  for (const StemCaseSpec& s : spec.stems) {
+    const auto [at, inserted] = seen.emplace(s.rod.name, &s);
+    if (inserted)
+      continue;
+    const StemCaseSpec& first = *at->second;
+    // The stems of one canopy differ; a generated name meets an explicit stem or another
+    // canopy's stem. Blame the canopy (its name chose the generated one).
+    const StemCaseSpec& generated = s.canopy.empty() ? first : s;
+    const StemCaseSpec& other = &generated == &s ? first : s;
+    int canopy_line = 0;
+    for (const CanopySpec& c : spec.canopies) {
+      if (c.name == generated.canopy)
+        canopy_line = c.line;
+    }
+    spec_fail(file, canopy_line, "<canopy name=\"" + generated.canopy + "\">",
+              "its generated stem '" + s.rod.name + "' has the name of " + stem_label(other) +
+                  " at line " + std::to_string(other.line) +
+                  "; allowed: stem names unique among the <stem>s and the canopies' generated "
+                  "stems (NAME_000, NAME_001, ...): rename the canopy or the stem");
+  }
+}
+
 CaseSpec build_case(const Node& root, const std::string& file) {
   check_stem_coupling(root, file);
   CaseSpec spec;
   spec.file = file;
   spec.name = str_at(root, "name");
+  std::vector<const Node*> stem_nodes;  // the <stem> of each of spec.stems (a canopy's template)
   for (const auto& c : root.children) {
     const std::string& tag = c->def->name;
     if (tag == "gravity") {
@@ -1279,8 +1471,11 @@ CaseSpec build_case(const Node& root, const std::string& file) {
       spec.run.checkpoint_wall_interval = optional_real<double>(*c, "checkpoint_wall_interval");
       spec.run_line = c->line;
     } else if (tag == "stem") {
-      spec.stems.push_back(build_stem(*c));
+      spec.stems.push_back(build_stem(*c, str_at(*c, "name")));
+      stem_nodes.push_back(c.get());
       check_stem_figures(*c, spec.stems.back(), file);
+    } else if (tag == "canopy") {
+      build_canopy(*c, file, spec, stem_nodes);
     } else if (tag == "hydrodynamics") {
       spec.hydrodynamics = build_hydrodynamics(*c, file);
     } else if (tag == "fluid") {
@@ -1303,12 +1498,10 @@ CaseSpec build_case(const Node& root, const std::string& file) {
                           *spec.fluid->output.interval, spec.run.end_time);
       }
     }
-    std::size_t k = 0;
-    for (const auto& st : root.children) {
-      if (st->def->name == "stem" && domain != nullptr && k < spec.stems.size())
-        check_stem_in_domain(*st, spec.stems[k++], *domain, file);
-    }
+    for (std::size_t k = 0; domain != nullptr && k < spec.stems.size(); ++k)
+      check_stem_in_domain(*stem_nodes[k], spec.stems[k], *domain, file);
   }
+  check_unique_stem_names(spec, file);
   if (spec.fluid) {
     if (spec.fluid->dimension == 2 && spec.gravity) {
       for (const auto& c : root.children) {

@@ -43,6 +43,8 @@ std::string type_name(AttrType t) {
       return "integer";
     case AttrType::Vector3:
       return "vector";
+    case AttrType::Vector2:
+      return "vector2";
     case AttrType::Word:
       return "word";
     case AttrType::Name:
@@ -53,12 +55,10 @@ std::string type_name(AttrType t) {
   return "";
 }
 
-// Depth of an element in the tree (root = 0).
-int depth(const ElementDef& e) {
-  int d = 0;
-  for (const ElementDef* p = &e; !p->parent.empty(); p = find_element_anywhere(p->parent))
-    ++d;
-  return d;
+// The anchor of an element's section: its name, or, for a second element of the same name
+// (a <canopy>'s template <stem>), parent_name.
+std::string anchor(const ElementDef& e) {
+  return find_element_anywhere(e.name) == &e ? e.name : e.parent + "_" + e.name;
 }
 
 // The --set key prefix of an element, e.g. "stem[NAME].line_load" (root: "kelp").
@@ -84,11 +84,11 @@ bool has_multi_ancestor(const ElementDef& e) {
   return false;
 }
 
-void tree(std::ostringstream& out, const ElementDef& e) {
-  out << std::string(static_cast<std::size_t>(2 * depth(e)), ' ') << "- ["
-      << code("<" + e.name + ">") << "](#" << e.name << ") — " << occurs_text(e.occurs) << "\n";
+void tree(std::ostringstream& out, const ElementDef& e, int level = 0) {
+  out << std::string(static_cast<std::size_t>(2 * level), ' ') << "- [" << code("<" + e.name + ">")
+      << "](#" << anchor(e) << ") — " << occurs_text(e.occurs) << "\n";
   for (const ElementDef* c : children_of(e))
-    tree(out, *c);
+    tree(out, *c, level + 1);
 }
 
 }  // namespace
@@ -117,6 +117,7 @@ std::string format_reference_markdown() {
       << "| integer | decimal digits with optional sign, e.g. `40`; `2.5` or `1e3` are "
          "errors |\n"
       << "| vector | three reals separated by spaces, `\"x y z\"` |\n"
+      << "| vector2 | two reals separated by spaces, `\"x y\"` (a point on the bed) |\n"
       << "| word | one of the listed words, exact spelling |\n"
       << "| name | letters, digits, `_` and `-` only (names end up in output file names) |\n"
       << "| text | any text |\n\n"
@@ -124,7 +125,8 @@ std::string format_reference_markdown() {
          "`a` and includes `b`.\n\n";
 
   for (const ElementDef& e : schema()) {
-    out << "## <a id=\"" << e.name << "\"></a>" << code("<" + e.name + ">") << "\n\n";
+    out << "## <a id=\"" << anchor(e) << "\"></a>" << code("<" + e.name + ">")
+        << (anchor(e) == e.name ? "" : " in " + code("<" + e.parent + ">")) << "\n\n";
     if (e.parent.empty()) {
       out << "Where: the root element. How often: " << occurs_text(e.occurs) << ".\n\n";
     } else {
@@ -160,8 +162,8 @@ std::string format_reference_markdown() {
     if (!kids.empty()) {
       out << "Child elements:";
       for (std::size_t i = 0; i < kids.size(); ++i) {
-        out << (i ? ", " : " ") << "[" << code("<" + kids[i]->name + ">") << "](#" << kids[i]->name
-            << ")";
+        out << (i ? ", " : " ") << "[" << code("<" + kids[i]->name + ">") << "](#"
+            << anchor(*kids[i]) << ")";
       }
       out << ".\n\n";
     }
@@ -177,8 +179,10 @@ std::string format_reference_markdown() {
          "`kelp.ATTRIBUTE`, e.g. `kelp.name=sweep_1`. A leading `kelp.` is also accepted "
          "before any other key.\n"
       << "- Nested elements chain with dots: `stem.line_load.q=0.004`, "
-         "`stem.tip_load.force=0 0 -1e-3`.\n"
-      << "- An element that may appear more than once (`<stem>`; in `<fluid>`: `<fluid_box>`, "
+         "`stem.tip_load.force=0 0 -1e-3`; a canopy's template stem: "
+         "`canopy[NAME].stem.segments=20`, `canopy[NAME].stem.line_load.q=0.004`.\n"
+      << "- An element that may appear more than once (`<stem>`, `<canopy>`; in `<fluid>`: "
+         "`<fluid_box>`, "
          "`<tank>`, `<boundary_box>`, `<boundary_cylinder>`, `<gauge>`) is selected by its "
          "name: `stem[NAME].segments=40`, `fluid.gauge[p1].interval=0.01`. Without `[NAME]` the "
          "key is allowed only when the case has exactly one such element, e.g. "

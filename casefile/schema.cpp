@@ -10,6 +10,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "casefile/canopy_layout.hpp"
 #include "casefile/case_spec.hpp"
 #include "sph/model.hpp"
 #include "sph/scene.hpp"
@@ -70,6 +71,15 @@ AttrDef vector3(std::string name, std::string unit, bool unit_vector, std::strin
   a.unit = std::move(unit);
   a.nonzero = unit_vector;
   a.normalise = unit_vector;
+  a.doc = std::move(doc);
+  return a;
+}
+
+AttrDef vector2(std::string name, std::string unit, std::string doc) {
+  AttrDef a;
+  a.name = std::move(name);
+  a.type = AttrType::Vector2;
+  a.unit = std::move(unit);
   a.doc = std::move(doc);
   return a;
 }
@@ -616,10 +626,48 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
   s.push_back(ww);
 }
 
+// The attributes of a stem but its name, and the rules among them: one definition for an
+// explicit <stem> and a <canopy>'s template <stem>.
+std::vector<AttrDef> stem_attributes() {
+  const mb::RodSpec rod_defaults;
+  return {
+      required(real("length", "m", greater_than(0.0), "Stem length L.")),
+      required(real("diameter", "m", greater_than(0.0), "Diameter D of the circular section.")),
+      required(real("youngs_modulus", "Pa", greater_than(0.0), "Young's modulus E.")),
+      real("shear_modulus", "Pa", greater_than(0.0), "Shear modulus G (or give poisson_ratio)."),
+      real("poisson_ratio", "", between(-1.0, true, 0.5, false),
+           "Poisson ratio nu (or give shear_modulus); G = E / (2 (1 + nu))."),
+      required(real("density", "kg/m^3", greater_than(0.0), "Density of the stem material.")),
+      required(integer("segments", between(1, false, 10000, false),
+                       "Number N of rigid segments of the discrete chain.")),
+      with_default(word("joints", words_of<mb::JointPlacement>(),
+                        "Spring placement. hencky: half-element base spring (2EI/l), tip "
+                        "deflection error O(1/N^2); segment_ends: every spring EI/l, O(1/N)."),
+                   word_of(rod_defaults.joints)),
+      required(vector3("base", "m", false, "Clamp point.")),
+      required(vector3("direction", "", true,
+                       "Direction from base to tip; nonzero, normalised on parse.")),
+      with_default(real("damping_time", "s", at_least(0.0),
+                        "Kelvin-Voigt time constant beta: joint damping c = beta * k."),
+                   format_real(rod_defaults.damping_time)),
+      with_default(word("section", {"circle"},
+                        "Cross-section shape. circle: solid circle of "
+                        "diameter D."),
+                   "circle"),
+  };
+}
+
+std::vector<RuleDef> stem_rules() {
+  using K = RuleDef::Kind;
+  return {
+      rule(K::ExactlyOneOf, "shear_modulus", "poisson_ratio"),
+      rule(K::Less, "diameter", "length", "a stem is slender"),
+  };
+}
+
 std::vector<ElementDef> build_schema() {
   const SolverSpec solver_defaults;
   const RunSpec run_defaults;
-  const mb::RodSpec rod_defaults;
   const LineLoadSpec line_load_defaults;
   const BuoyancySpec buoyancy_defaults;
   using K = RuleDef::Kind;
@@ -637,7 +685,7 @@ std::vector<ElementDef> build_schema() {
       name_attr("Case name; used in output file names and reports."),
       text("description", "Free text describing the case."),
   };
-  kelp.rules = {rule(K::AtLeastOneChildOf, "stem fluid", "", "the scene")};
+  kelp.rules = {rule(K::AtLeastOneChildOf, "stem canopy fluid", "", "the scene")};
   s.push_back(kelp);
 
   ElementDef gravity;
@@ -662,7 +710,7 @@ std::vector<ElementDef> build_schema() {
                    format_real(buoyancy_defaults.fluid_density)),
   };
   buoyancy.rules = {rule(K::RequiresElement, "", "gravity", "buoyancy is -rho_fluid V g"),
-                    rule(K::RequiresElement, "", "stem", "it acts on stems")};
+                    rule(K::RequiresElement, "", "stem canopy", "it acts on stems")};
   s.push_back(buoyancy);
 
   ElementDef solver;
@@ -671,7 +719,7 @@ std::vector<ElementDef> build_schema() {
   solver.doc =
       "Settings of the SUNDIALS IDA integrator of the stems. Absent: all defaults. (The SPH "
       "fluid's time step is set by <fluid> cfl.)";
-  solver.rules = {rule(K::RequiresElement, "", "stem", "it integrates stems")};
+  solver.rules = {rule(K::RequiresElement, "", "stem canopy", "it integrates stems")};
   solver.attrs = {
       with_default(real("rtol", "", between(0.0, true, 1e-2, false), "Relative tolerance."),
                    format_real(solver_defaults.rtol)),
@@ -728,37 +776,12 @@ std::vector<ElementDef> build_schema() {
   stem.doc =
       "One flexible stem (Euler-Bernoulli rod), clamped at `base` and pointing along "
       "`direction`, discretised into rigid segments joined by bending/torsion springs.";
-  stem.attrs = {
-      name_attr("Stem name, unique among stems; used in output file names."),
-      required(real("length", "m", greater_than(0.0), "Stem length L.")),
-      required(real("diameter", "m", greater_than(0.0), "Diameter D of the circular section.")),
-      required(real("youngs_modulus", "Pa", greater_than(0.0), "Young's modulus E.")),
-      real("shear_modulus", "Pa", greater_than(0.0), "Shear modulus G (or give poisson_ratio)."),
-      real("poisson_ratio", "", between(-1.0, true, 0.5, false),
-           "Poisson ratio nu (or give shear_modulus); G = E / (2 (1 + nu))."),
-      required(real("density", "kg/m^3", greater_than(0.0), "Density of the stem material.")),
-      required(integer("segments", between(1, false, 10000, false),
-                       "Number N of rigid segments of the discrete chain.")),
-      with_default(word("joints", words_of<mb::JointPlacement>(),
-                        "Spring placement. hencky: half-element base spring (2EI/l), tip "
-                        "deflection error O(1/N^2); segment_ends: every spring EI/l, O(1/N)."),
-                   word_of(rod_defaults.joints)),
-      required(vector3("base", "m", false, "Clamp point.")),
-      required(vector3("direction", "", true,
-                       "Direction from base to tip; nonzero, normalised on parse.")),
-      with_default(real("damping_time", "s", at_least(0.0),
-                        "Kelvin-Voigt time constant beta: joint damping c = beta * k."),
-                   format_real(rod_defaults.damping_time)),
-      with_default(word("section", {"circle"},
-                        "Cross-section shape. circle: solid circle of "
-                        "diameter D."),
-                   "circle"),
-  };
-  stem.rules = {
-      rule(K::UniqueAmongSiblings, "name", ""),
-      rule(K::ExactlyOneOf, "shear_modulus", "poisson_ratio"),
-      rule(K::Less, "diameter", "length", "a stem is slender"),
-  };
+  stem.attrs = {name_attr("Stem name, unique among stems; used in output file names.")};
+  for (AttrDef& a : stem_attributes())
+    stem.attrs.push_back(std::move(a));
+  stem.rules = {rule(K::UniqueAmongSiblings, "name", "")};
+  for (RuleDef& r : stem_rules())
+    stem.rules.push_back(std::move(r));
   s.push_back(stem);
 
   ElementDef line_load;
@@ -876,6 +899,62 @@ std::vector<ElementDef> build_schema() {
                            coupling_defaults.morison.morison.ca);
   s.push_back(coupling);
 
+  const CanopySpec canopy_defaults;
+  ElementDef canopy;
+  canopy.name = "canopy";
+  canopy.parent = "kelp";
+  canopy.occurs = Occurs::ZeroOrMore;
+  canopy.doc =
+      "A generated canopy of resolved stems (docs/CANOPY.md, \"Generated canopies\"): copies of "
+      "its template <stem> with their bases spread over the rectangle [lo, hi] of the bed (the "
+      "bed's z is the template's base z), named NAME_000, NAME_001, ... (three or more digits) "
+      "in the order generated (row by row from lo; random: as placed). Each generated stem is "
+      "a <stem> of the case like any other (its own chain, loads, coupling and "
+      "NAME_012_tip.csv); the canopy also writes NAME.csv, every stem's base and tip at every "
+      "output time (docs/OUTPUT.md).";
+  canopy.attrs = {
+      name_attr("Canopy name, unique among canopies; the prefix of its stems' names."),
+      required(vector2("lo", "m", "Lower corner (x, y) of the region where the bases stand.")),
+      required(vector2("hi", "m", "Upper corner (x, y) of the region; hi > lo in x and y.")),
+      real("density", "1/m^2", greater_than(0.0),
+           "Stems per square metre of bed n (or give spacing): a lattice's spacing is "
+           "1/sqrt(n); random: round(n * area) stems."),
+      real("spacing", "m", greater_than(0.0),
+           "Distance s between neighbouring stems of a lattice (or give density; random: the "
+           "density 1/s^2)."),
+      required(word("arrangement", words_of<CanopyArrangement>(),
+                    "aligned: a square lattice of the spacing, as many columns and rows as fit "
+                    "(at least one), centred in the region; staggered: the same lattice with "
+                    "every other row shifted by half a spacing; random: sequential random "
+                    "placement (seed), surfaces at least min_gap apart, at most " +
+                        format_int(kRandomAttemptsPerStem) + " tries per stem.")),
+      with_default(integer("seed", between(0, false, 2147483647, false),
+                           "arrangement random: seed of the placement (std::mt19937_64)."),
+                   format_int(canopy_defaults.layout.seed)),
+      with_default(real("min_gap", "m", at_least(0.0),
+                        "arrangement random: least distance between two stems' surfaces."),
+                   format_real(canopy_defaults.layout.min_gap)),
+  };
+  canopy.rules = {
+      rule(K::UniqueAmongSiblings, "name", ""),
+      rule(K::ExactlyOneOf, "density", "spacing"),
+      only_when("seed", "arrangement", CanopyArrangement::Random),
+      only_when("min_gap", "arrangement", CanopyArrangement::Random),
+  };
+  s.push_back(canopy);
+
+  ElementDef canopy_stem;
+  canopy_stem.name = "stem";
+  canopy_stem.parent = "canopy";
+  canopy_stem.occurs = Occurs::RequiredOnce;
+  canopy_stem.doc =
+      "The template of a canopy's stems: the attributes (but name) and child elements of a "
+      "<stem>, the same for every generated stem; its base's x and y are replaced by each "
+      "stem's place in the region, its z is the bed.";
+  canopy_stem.attrs = stem_attributes();
+  canopy_stem.rules = stem_rules();
+  s.push_back(canopy_stem);
+
   const HydrodynamicsSpec hydro_defaults;
   const WavesSpec waves_defaults;
   const CurrentSpec current_defaults;
@@ -913,7 +992,7 @@ std::vector<ElementDef> build_schema() {
       only_when("cd", "drag", hydro::MorisonParams::DragLaw::Constant),
       rule(K::ExcludesElement, "", "buoyancy", "the hydrodynamics includes the buoyancy"),
       rule(K::ExactlyOneChildOf, "waves current velocity_record", ""),
-      rule(K::RequiresElement, "", "stem", "it acts on stems"),
+      rule(K::RequiresElement, "", "stem canopy", "it acts on stems"),
   };
   s.push_back(hydro);
 
@@ -1062,6 +1141,8 @@ std::string type_and_range_text(const AttrDef& attr) {
         return kind + (r.max_open ? " < " : " <= ") + bound_text(r.max, attr.type);
       return kind;
     }
+    case AttrType::Vector2:
+      return "vector \"x y\"";
     case AttrType::Vector3:
       if (attr.normalise)
         return "nonzero vector \"x y z\" (normalised)";
@@ -1105,9 +1186,14 @@ std::string rule_text(const ElementDef& owner, const RuleDef& rule) {
     case RuleDef::Kind::LessOrEqual:
       out = rule.a + " <= " + rule.b;
       break;
-    case RuleDef::Kind::RequiresElement:
-      out = "needs a <" + rule.b + "> element in <" + owner.parent + ">";
+    case RuleDef::Kind::RequiresElement: {
+      std::istringstream names(rule.b);
+      std::string n, list;
+      while (names >> n)
+        list += (list.empty() ? "<" : " or <") + n + ">";
+      out = "needs a " + list + " element in <" + owner.parent + ">";
       break;
+    }
     case RuleDef::Kind::PerpendicularToParent:
       out = "'" + rule.a + "' perpendicular to the '" + rule.b + "' of the enclosing <" +
             owner.parent + ">";

@@ -14,6 +14,7 @@ enum class AttrType {
   Real,     // one finite real number
   Integer,  // one integer (no fraction, no exponent)
   Vector3,  // three finite reals "x y z"
+  Vector2,  // two finite reals "x y" (a point on the bed)
   Word,     // one of a fixed list of words
   Name,     // identifier matching [A-Za-z0-9_-]+ (used in output file names)
   Text,     // free text
@@ -57,7 +58,7 @@ struct RuleDef {
     OnlyWhenWord,           // attribute a may be given only when word attribute b == word
     Less,                   // attribute a < attribute b (reals)
     LessOrEqual,            // attribute a <= attribute b (reals)
-    RequiresElement,        // element b must be present in the same parent
+    RequiresElement,        // one of the elements listed in b (space-separated) in the same parent
     PerpendicularToParent,  // vector a is perpendicular to the parent's vector b
     UniqueAmongSiblings,    // attribute a differs between all siblings of this element name
     ExcludesElement,        // element b must not be present in the same parent

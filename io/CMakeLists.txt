@@ -3,6 +3,7 @@ add_library(kelp_io
   run_output.cpp
   sph_output.cpp
   csv_table.cpp
+  canopy_output.cpp
   durable_text.cpp
   sph_reader.cpp
   sample_output.cpp

@@ -177,6 +177,7 @@ int info_command(const Args& args, const kelp::casefile::CaseSpec& spec) {
   if (!spec.fluid) {
     std::cout << "kelp info: case '" << spec.name << "' (" << args.case_file
               << "): " << spec.stems.size() << " stem(s), no fluid scene\n";
+    kelp::app::print_canopy_info(spec, std::cout);
     return kExitOk;
   }
   try {

@@ -100,7 +100,7 @@ TEST(CasefileCoupledStem, StemInA2DFluidIsRefused) {
 
 TEST(CasefileCoupledStem, EnvelopeSmallerThanTheStemIsRefused) {
   const std::string msg = error_of(with("envelope=\"0.02\"", "envelope=\"0.005\""));
-  expect_has(msg, "tank.xml:6: <coupling> in <stem>:");
+  expect_has(msg, "tank.xml:6: <coupling> in <stem name=\"s1\">:");
   expect_has(msg, "attribute 'envelope' = '0.005' m is smaller than the stem's diameter 0.01 m");
   expect_has(msg, "allowed: envelope >= diameter");
   // Equal is allowed (no envelope beyond the stem).
@@ -113,7 +113,7 @@ TEST(CasefileCoupledStem, CouplingWithoutAFluidIsRefused) {
   const std::size_t to = xml.find("</fluid>\n") + 9;
   xml.erase(from, to - from);
   const std::string msg = error_of(xml);
-  expect_has(msg, "tank.xml:6: <coupling> in <stem>:");
+  expect_has(msg, "tank.xml:6: <coupling> in <stem name=\"s1\">:");
   expect_has(msg, "coupled only to a <fluid> scene");
 }
 

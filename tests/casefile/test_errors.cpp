@@ -122,8 +122,8 @@ const std::vector<ErrorCase>& corpus() {
        {"<kelp name=\"bad\">: missing required element <run> (required, exactly once)"}},
       {"no_stem.xml",
        3,
-       {"<kelp name=\"bad\">: missing required element; allowed: at least one of <stem>, <fluid> "
-        "inside <kelp> (the scene)"}},
+       {"<kelp name=\"bad\">: missing required element; allowed: at least one of <stem>, <canopy>, "
+        "<fluid> inside <kelp> (the scene)"}},
       {"output_interval_too_long.xml",
        4,
        {"<run>: attribute 'output_interval' = '2' is not at most 'end_time' = '1'",

@@ -158,10 +158,11 @@ TEST(CasefileFluid, TwoDimensionalVectorsLieInTheXZPlane) {
 
 TEST(CasefileFluid, StemOnlyElementsNeedStems) {
   expect_has(error_of(with("<run", "<solver rtol=\"1e-6\"/>\n  <run")),
-             "scene.xml:3: <solver>: requires a <stem> element in <kelp>, which is missing (it "
-             "integrates stems)");
+             "scene.xml:3: <solver>: requires a <stem> or <canopy> element in <kelp>, which is "
+             "missing (it integrates stems)");
   expect_has(error_of(with("<run", "<buoyancy/>\n  <run")),
-             "requires a <stem> element in <kelp>, which is missing (it acts on stems)");
+             "requires a <stem> or <canopy> element in <kelp>, which is missing (it acts on "
+             "stems)");
 }
 
 }  // namespace
