@@ -1299,6 +1299,13 @@ void check_stem_in_domain(const Node& stem, const StemCaseSpec& s, const Node& d
   }
 }
 
+// A derived figure in a message, to four significant digits (the inputs are quoted exactly).
+std::string figure(double value) {
+  char shown[32];
+  std::snprintf(shown, sizeof shown, "%.4g", value);
+  return format_real(std::strtod(shown, nullptr));
+}
+
 // The names of the generated stems of a canopy of `count`: NAME_000, NAME_001, ... (as many
 // digits as the largest index needs, at least three).
 std::string generated_stem_name(const std::string& canopy, std::size_t index, std::size_t count) {
@@ -1355,51 +1362,49 @@ void build_canopy(const Node& n, const std::string& file, CaseSpec& spec,
   const double max_density = canopy_max_density(layout);
   const bool random = layout.arrangement == CanopyArrangement::Random;
   if (random && asked > max_density) {
-    spec_fail(
-        file, attr_line(n, given), label,
-        quote + " asks for " + format_real(asked) + " stems per m^2, more than fit: " + diameter +
-            " with surfaces min_gap = " + format_real(layout.min_gap) + " m apart pack at most " +
-            format_real(max_density) + " per m^2 (hexagonal packing), random placement about " +
-            format_real(kRandomJammingFraction * max_density) + "; allowed: density < " +
-            format_real(kRandomJammingFraction * max_density) + " 1/m^2");
+    spec_fail(file, attr_line(n, given), label,
+              quote + " asks for " + figure(asked) + " stems per m^2, more than fit: " + diameter +
+                  " with surfaces min_gap = " + format_real(layout.min_gap) +
+                  " m apart pack at most " + figure(max_density) +
+                  " per m^2 (hexagonal packing), random placement about " +
+                  figure(kRandomJammingFraction * max_density) + "; allowed: density < " +
+                  figure(kRandomJammingFraction * max_density) + " 1/m^2");
   }
   if (!random && !(layout.spacing > layout.diameter)) {
     spec_fail(file, attr_line(n, given), label,
               quote +
                   (c.density ? " gives a lattice spacing 1/sqrt(density) = " +
-                                   format_real(layout.spacing) + " m, not larger than "
+                                   figure(layout.spacing) + " m, not larger than "
                              : " is not larger than ") +
                   diameter + ": neighbouring stems would overlap; allowed: " +
-                  (c.density ? "density < 1/diameter^2 = " + format_real(max_density) + " 1/m^2"
+                  (c.density ? "density < 1/diameter^2 = " + figure(max_density) + " 1/m^2"
                              : "spacing > " + format_real(layout.diameter) + " m"));
   }
   const double count = canopy_stem_count(layout);
   if (count > kMaxCanopyStems) {
     spec_fail(file, attr_line(n, given), label,
-              quote + " over the region's " + format_real(area) + " m^2 asks for " +
-                  format_real(count) + " stems, more than the limit of " +
-                  format_real(kMaxCanopyStems) + " per canopy; allowed: at most " +
-                  format_real(kMaxCanopyStems) +
+              quote + " over the region's " + figure(area) + " m^2 asks for " + format_real(count) +
+                  " stems, more than the limit of " + format_real(kMaxCanopyStems) +
+                  " per canopy; allowed: at most " + format_real(kMaxCanopyStems) +
                   " stems (a lower density, a larger spacing, a "
                   "smaller region or several canopies)");
   }
   if (count < 1.0) {
     spec_fail(file, attr_line(n, given), label,
-              quote + " over the region's " + format_real(area) + " m^2 gives round(" +
-                  format_real(asked) + " * " + format_real(area) +
-                  ") = 0 stems; allowed: density * area >= 0.5");
+              quote + " over the region's " + figure(area) + " m^2 gives round(" + figure(asked) +
+                  " * " + figure(area) + ") = 0 stems; allowed: density * area >= 0.5");
   }
   const std::vector<Eigen::Vector2d> positions = canopy_positions(layout);
   if (static_cast<double>(positions.size()) < count) {
     spec_fail(file, attr_line(n, given), label,
               "arrangement 'random' placed " + std::to_string(positions.size()) + " of the " +
-                  format_real(count) + " stems asked (" + quote + ", " + format_real(asked) +
-                  " per m^2 over " + format_real(area) + " m^2) before a stem found no room in " +
+                  format_real(count) + " stems asked (" + quote + ", " + figure(asked) +
+                  " per m^2 over " + figure(area) + " m^2) before a stem found no room in " +
                   std::to_string(kRandomAttemptsPerStem) + " tries; " + diameter +
                   " with surfaces min_gap = " + format_real(layout.min_gap) +
-                  " m apart fit at most " + format_real(max_density) +
+                  " m apart fit at most " + figure(max_density) +
                   " per m^2 (hexagonal packing), random placement about " +
-                  format_real(kRandomJammingFraction * max_density) + " (" +
+                  figure(kRandomJammingFraction * max_density) + " (" +
                   format_real(std::floor(kRandomJammingFraction * max_density * area)) +
                   " stems here); allowed: a lower density, a smaller min_gap or a larger region");
   }

@@ -11,6 +11,7 @@ add_executable(test_casefile
   test_option_words.cpp
   test_wave_window_xml.cpp
   test_vegetation_zone_xml.cpp
+  test_canopy_xml.cpp
 )
 target_link_libraries(test_casefile PRIVATE kelp_casefile kelp_coupling kelp_warnings GTest::gtest_main)
 target_compile_definitions(test_casefile PRIVATE

@@ -124,6 +124,21 @@ const std::vector<ErrorCase>& corpus() {
        3,
        {"<kelp name=\"bad\">: missing required element; allowed: at least one of <stem>, <canopy>, "
         "<fluid> inside <kelp> (the scene)"}},
+      {"canopy_overlap.xml",
+       5,
+       {"<canopy name=\"c0\">: attribute 'spacing' = '0.005' m is not larger than the stem "
+        "diameter 0.01 m (<stem> at line 6): neighbouring stems would overlap; allowed: "
+        "spacing > 0.01 m"}},
+      {"canopy_random_too_dense.xml",
+       6,
+       {"<canopy name=\"c0\">: arrangement 'random' placed ",
+        "of the 2250 stems asked (attribute 'density' = '9000' 1/m^2",
+        "fit at most 11550 per m^2 (hexagonal packing)",
+        "allowed: a lower density, a smaller min_gap or a larger region"}},
+      {"canopy_name_collision.xml",
+       7,
+       {"<canopy name=\"c0\">: its generated stem 'c0_001' has the name of <stem "
+        "name=\"c0_001\"> at line 5; allowed: stem names unique"}},
       {"output_interval_too_long.xml",
        4,
        {"<run>: attribute 'output_interval' = '2' is not at most 'end_time' = '1'",

@@ -14,6 +14,12 @@ add_test(NAME tools.kelp_coupled_cli COMMAND ${KELP_PYTHON} -m unittest -v test_
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(tools.kelp_coupled_cli PROPERTIES LABELS "tools;coupling" TIMEOUT 300
   ENVIRONMENT "KELP_BIN=$<TARGET_FILE:kelp>;KELP_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+# Generated canopies end to end (xmlcases/canopy_morison_current.xml against one stem alone,
+# <canopy>.csv, kelp info, resume, a canopy of coupled Morison stems).
+add_test(NAME tools.kelp_canopy_cli COMMAND ${KELP_PYTHON} -m unittest -v test_canopy_cli
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(tools.kelp_canopy_cli PROPERTIES LABELS tools TIMEOUT 300
+  ENVIRONMENT "KELP_BIN=$<TARGET_FILE:kelp>;KELP_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 # kelp sweep end to end: combinations, metrics against the files, a killed sweep resumed,
 # bad --vary values.
 add_test(NAME tools.kelp_sweep COMMAND ${KELP_PYTHON} -m unittest -v test_sweep_cli

@@ -25,6 +25,7 @@ SHORT_END = {
     "cantilever_static": None,
     "cantilever_dynamic": None,
     "stem_in_current": None,
+    "canopy_morison_current": None,
     "stem_in_waves_morison": 1.4,
     "still_tank2d": 0.05,
     "dambreak2d": 0.05,

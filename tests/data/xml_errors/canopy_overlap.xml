@@ -1,0 +1,9 @@
+<?xml version="1.0"?>
+<!-- a canopy whose lattice spacing is smaller than its stems' diameter -->
+<kelp name="bad">
+  <run mode="static" end_time="1" output_interval="0.1"/>
+  <canopy name="c0" lo="0 0" hi="1 1" spacing="0.005" arrangement="staggered">
+    <stem length="0.25" diameter="0.01" youngs_modulus="0.82e6" poisson_ratio="0.5"
+          density="290" segments="10" base="0 0 0" direction="0 0 1"/>
+  </canopy>
+</kelp>
