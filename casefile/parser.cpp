@@ -1316,6 +1316,28 @@ std::string generated_stem_name(const std::string& canopy, std::size_t index, st
   return canopy + "_" + number;
 }
 
+// A canopy's table is DIR/<name>.csv: a name that another output file of a run has the form of
+// (<stem>_tip.csv, <stem>_coupling.csv, gauge_<name>.csv, paddle.csv, piston_<side>.csv,
+// docs/OUTPUT.md) could overwrite it.
+void check_table_name(const Node& canopy, const std::string& file) {
+  const std::string& name = str_at(canopy, "name");
+  const auto ends_with = [&name](const std::string& tail) {
+    return name.size() >= tail.size() &&
+           name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  const bool taken = ends_with("_tip") || ends_with("_coupling") || name.rfind("gauge_", 0) == 0 ||
+                     name.rfind("piston_", 0) == 0 || name == "paddle";
+  if (!taken)
+    return;
+  spec_fail(file, attr_line(canopy, "name"), node_label(canopy),
+            "attribute 'name' = '" + clip(canopy.raw.at("name")) + "' would name its table " +
+                clip(name) +
+                ".csv, the form of another output file; allowed: a name not "
+                "ending in _tip or _coupling, not starting with gauge_ or piston_, and not "
+                "paddle (<stem>_tip.csv, <stem>_coupling.csv, gauge_NAME.csv, piston_SIDE.csv, "
+                "paddle.csv)");
+}
+
 // A <canopy>: its template's figures and the layout's checked (overlap, room, count before
 // anything is allocated), its stems generated (casefile/canopy_layout.hpp) and appended to
 // spec.stems (stem_nodes: the template for each) and its CanopySpec to spec.canopies.
@@ -1326,6 +1348,7 @@ void build_canopy(const Node& n, const std::string& file, CaseSpec& spec,
   CanopySpec c;
   c.name = str_at(n, "name");
   c.line = n.line;
+  check_table_name(n, file);
   StemCaseSpec stem = build_stem(tmpl, "");
   stem.canopy = c.name;
   check_stem_figures(tmpl, stem, file);

@@ -325,6 +325,16 @@ TEST(CasefileCanopy, GeneratedNamesMeetingAStemNameAreRefused) {
              "already used by the <canopy> at line 6");
 }
 
+TEST(CasefileCanopy, ANameInTheFormOfAnotherOutputFileIsRefused) {
+  for (const std::string name : {"s1_tip", "s1_coupling", "gauge_p1", "piston_start", "paddle"}) {
+    expect_has(error_of(with("<canopy name=\"c0\"", "<canopy name=\"" + name + "\"")),
+               "canopy.xml:6: <canopy name=\"" + name + "\">: attribute 'name' = '" + name +
+                   "' would name its table " + name +
+                   ".csv, the form of another output file; allowed: a name not ending in _tip");
+  }
+  EXPECT_EQ(error_of(with("<canopy name=\"c0\"", "<canopy name=\"tip_meadow\"")), "(no error)");
+}
+
 TEST(CasefileCanopy, RulesThatNeedStemsAcceptACanopy) {
   const std::string only_canopy = with(
       "  <stem name=\"alone\" length=\"0.25\" diameter=\"0.01\" youngs_modulus=\"0.82e6\" "
