@@ -32,7 +32,8 @@ const char* kUsage =
     "  kelp run CASE.xml --out DIR [--set KEY=VALUE ...] [--quiet] [--threads N] [--resume]\n"
     "                         --resume: continue from DIR/checkpoint.h5 (docs/OUTPUT.md)\n"
     "  kelp check CASE.xml [--set KEY=VALUE ...]\n"
-    "  kelp info CASE.xml [--set KEY=VALUE ...]   fluid scene: particles, h, c0, dt, memory\n"
+    "  kelp info CASE.xml [--set KEY=VALUE ...]   fluid scene: particles, h, c0, dt, memory;\n"
+    "                         canopies: stems generated, arrangement, density\n"
     "  kelp waves CASE.xml RUN_DIR [--set KEY=VALUE ...] [--waves N] [--pair GAUGE,GAUGE]\n"
     "                         a flume or wave-window run's gauges against the target wave\n"
     "  kelp sweep CASE.xml --out DIR --vary KEY=V1,V2,... [--vary ...] [--zip] [--set ...]\n"
@@ -172,7 +173,7 @@ int waves_command(const Args& args, const kelp::casefile::CaseSpec& spec) {
   return kExitOk;
 }
 
-// `kelp info`: a fluid scene's figures, nothing run.
+// `kelp info`: a fluid scene's figures and the canopies', nothing run.
 int info_command(const Args& args, const kelp::casefile::CaseSpec& spec) {
   if (!spec.fluid) {
     std::cout << "kelp info: case '" << spec.name << "' (" << args.case_file
