@@ -1170,6 +1170,14 @@ void check_stem_coupling(const Node& root, const std::string& file) {
   }
 }
 
+// A derived figure in a message, to `digits` significant digits (the inputs are quoted
+// exactly; enough digits to see how far off a value is).
+std::string figure(double value, int digits = 4) {
+  char shown[32];
+  std::snprintf(shown, sizeof shown, "%.*g", digits, value);
+  return format_real(std::strtod(shown, nullptr));
+}
+
 // Most output frames a run may write (end_time / interval): a tiny interval would write one
 // frame per step and never get on.
 constexpr double kMaxOutputFrames = 1e6;
@@ -1180,11 +1188,8 @@ void check_frame_count(const std::string& file, int line, const std::string& lab
   const double frames = end_time / interval;
   if (frames <= kMaxOutputFrames)
     return;
-  char shown[32];  // three digits are enough to see how far off it is
-  std::snprintf(shown, sizeof shown, "%.3g", frames);
   spec_fail(file, line, label,
-            "attribute '" + attr + "' = '" + clip(raw) + "' s gives " +
-                format_real(std::strtod(shown, nullptr)) +
+            "attribute '" + attr + "' = '" + clip(raw) + "' s gives " + figure(frames, 3) +
                 " output frames over end_time = " + format_real(end_time) +
                 " s, more than the limit of " + format_real(kMaxOutputFrames) +
                 "; allowed: " + attr + " >= end_time / " + format_real(kMaxOutputFrames) + " = " +
@@ -1297,13 +1302,6 @@ void check_stem_in_domain(const Node& stem, const StemCaseSpec& s, const Node& d
                   " to " + format_real(hi[k]) +
                   " m; allowed: a stem whose base, tip and envelope lie inside the domain");
   }
-}
-
-// A derived figure in a message, to four significant digits (the inputs are quoted exactly).
-std::string figure(double value) {
-  char shown[32];
-  std::snprintf(shown, sizeof shown, "%.4g", value);
-  return format_real(std::strtod(shown, nullptr));
 }
 
 // The names of the generated stems of a canopy of `count`: NAME_000, NAME_001, ... (as many
