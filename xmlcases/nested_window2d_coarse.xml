@@ -2,7 +2,7 @@
 <!--
   The coarse level of a one-way nested 2D wave window (docs/WAVES.md, "Nested windows"): the
   reference wave of the study (H = 0.09 m, T = 1.40 s, h = 0.35 m, 2nd-order Stokes) in a
-  1.7 m window at dp = 0.02 m, with a nesting record of the free surface and the velocity over
+  1.8 m window at dp = 0.02 m, with a nesting record of the free surface and the velocity over
   x = -0.4 ... 0.4 m (every 0.01 m, every 0.01 s) for xmlcases/nested_window2d_fine.xml to
   follow at dp = 0.01 m. Gauges at x = 0: elevation, and u at z = 0.175 m.
      kelp run xmlcases/nested_window2d_coarse.xml --out out/nested_coarse
@@ -15,7 +15,7 @@
     <domain lo="-1.2 0 -0.1" hi="1.2 0 0.7"/>
     <tank name="window" lo="-1.1 0 0" hi="1.1 0 0.55" layers="3"/>
     <wave_window order="2" height="0.09" period="1.4" zone="0.3" rate="500"
-                 relax="velocity" ends="pistons" start="-0.86" end="0.86" piston_layers="3"/>
+                 relax="velocity" ends="pistons" start="-0.9" end="0.9" piston_layers="3"/>
     <output particles="fluid"/>
     <nesting_record name="fine" start="-0.4" end="0.4" spacing="0.01" interval="0.01"/>
     <gauge name="eta_centre" quantity="elevation" point="0 0 0" interval="0.01"/>

@@ -177,4 +177,59 @@ TEST(CasefileWaveWindow, BreakingWaveWarns) {
   ASSERT_FALSE(scene.wave_warnings.empty());
 }
 
+// source="record": the Stokes attributes are refused, the record is required, and the words
+// and rules name what is allowed.
+TEST(CasefileWaveWindow, RecordSourceTakesItsOwnAttributes) {
+  const std::string record =
+      with("height=\"0.09\" period=\"1.4\"", "source=\"record\" record=\"coarse/fine.h5\"");
+  const kc::CaseSpec spec = kc::parse_case_string(record, "cases/window.xml");
+  ASSERT_TRUE(spec.fluid->wave_window);
+  EXPECT_EQ(spec.fluid->wave_window->source, ks::WindowSource::Record);
+  EXPECT_EQ(spec.fluid->wave_window->record_path, "cases/coarse/fine.h5");
+  EXPECT_EQ(spec.fluid->wave_window->record_start, 0.0);
+  EXPECT_FALSE(spec.fluid->wave_window->piston_cutoff);
+  std::string e = kc::test::error_of(
+      with("height=\"0.09\" period=\"1.4\"", "source=\"record\""), "window.xml");
+  expect_has(e, "window.xml:7: <wave_window>: missing attribute 'record'");
+  expect_has(e, "'record' required with source=\"record\"");
+  e = kc::test::error_of(with("<wave_window ", "<wave_window source=\"record\" record=\"r.h5\" "),
+                         "window.xml");
+  expect_has(e, "window.xml:7: <wave_window>: attribute 'height' = '0.09' is not allowed with "
+                "source=\"record\"");
+  e = kc::test::error_of(with("period=\"1.4\"", "period=\"1.4\" record_start=\"1\""),
+                         "window.xml");
+  expect_has(e, "'record_start' = '1' is not allowed with source=\"stokes\"");
+  e = kc::test::error_of(with("period=\"1.4\" ", ""), "window.xml");
+  expect_has(e, "missing attribute 'period'");
+  expect_has(e, "required with source=\"stokes\"");
+  e = kc::test::error_of(with("<wave_window ", "<wave_window source=\"tide\" "), "window.xml");
+  expect_has(e, "stokes");
+  expect_has(e, "record");
+}
+
+// <nesting_record>: its attributes and rules.
+TEST(CasefileWaveWindow, NestingRecordMapsOntoTheSpecAndChecksItsRange) {
+  const std::string xml =
+      with("</fluid>",
+           "  <nesting_record name=\"fine\" start=\"-0.2\" end=\"0.2\" spacing=\"0.01\" "
+           "interval=\"0.01\"/>\n  </fluid>");
+  const kc::CaseSpec spec = kc::parse_case_string(xml, "window.xml");
+  ASSERT_EQ(spec.fluid->nesting_records.size(), 1u);
+  const ks::NestingRecordSceneSpec& r = spec.fluid->nesting_records.front();
+  EXPECT_EQ(r.name, "fine");
+  EXPECT_EQ(r.start, -0.2);
+  EXPECT_EQ(r.end, 0.2);
+  EXPECT_EQ(r.spacing, 0.01);
+  EXPECT_EQ(r.interval, 0.01);
+  EXPECT_EQ(r.line, 8);
+  std::string e = kc::test::error_of(kc::test::replaced(xml, "end=\"0.2\"", "end=\"-0.3\""),
+                                     "window.xml");
+  expect_has(e, "window.xml:8: <nesting_record name=\"fine\">");
+  expect_has(e, "start < end");
+  e = kc::test::error_of(kc::test::replaced(xml, "interval=\"0.01\"", "interval=\"0\""),
+                         "window.xml");
+  expect_has(e, "window.xml:8");
+  expect_has(e, "interval");
+}
+
 }  // namespace

@@ -331,5 +331,104 @@ TEST(WaveWindowValidation, TwoDimensionalWindowAtDpD) {
   EXPECT_LT(std::abs(w.eta.mean_drift), 0.002);
 }
 
+// A nested pair (docs/WAVES.md, "Nested windows"): the coarse window of
+// xmlcases/nested_window2d_coarse.xml at dp_coarse writes its record, the fine window of
+// xmlcases/nested_window2d_fine.xml at dp_coarse / 2 follows it; both fitted over periods
+// [1, periods] at the centre gauges against 2nd-order Stokes.
+struct NestedRun {
+  app::RunSummary coarse_run, fine_run;
+  hydro::HarmonicComparison coarse_eta, coarse_u, fine_eta, fine_u;
+};
+
+hydro::HarmonicComparison fit_gauge(const std::string& file, bool elevation, double end_time) {
+  const hydro::StokesWave stokes(kHeight, kPeriod, kDepth, kG, 0.0, 0.0);
+  std::vector<double> t, v, target;
+  read_columns(file, 1, t, v);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (elevation)
+      v[i] -= kDepth;
+    target.push_back(elevation ? stokes.eta(0.0, t[i]) : stokes.u(0.0, kGaugeZ, t[i]));
+  }
+  return hydro::compare_harmonics(t, v, target, 2 * kPi / kPeriod, kPeriod, end_time);
+}
+
+NestedRun run_nested(const std::string& tag, double dp_coarse, int periods) {
+  NestedRun n;
+  const std::string dir = kelp::test::temp_path("kelp_test_nested" + tag).string();
+  std::filesystem::remove_all(dir);
+  const double end_time = periods * kPeriod;
+  const std::string end = "run.end_time=" + std::to_string(end_time);
+  const std::string cases = std::string(KELP_SOURCE_DIR) + "/xmlcases/";
+  app::RunOptions options;
+  options.output_dir = dir + "/coarse";
+  n.coarse_run = app::run_fluid_case(
+      casefile::parse_case_file(cases + "nested_window2d_coarse.xml",
+                                {"fluid.dp=" + std::to_string(dp_coarse), end}),
+      options);
+  if (n.coarse_run.status != app::RunStatus::Completed)
+    return n;
+  options.output_dir = dir + "/fine";
+  n.fine_run = app::run_fluid_case(
+      casefile::parse_case_file(cases + "nested_window2d_fine.xml",
+                                {"fluid.dp=" + std::to_string(0.5 * dp_coarse), end,
+                                 "fluid.wave_window.record=" + dir + "/coarse/fine.h5"}),
+      options);
+  if (n.fine_run.status != app::RunStatus::Completed)
+    return n;
+  n.coarse_eta = fit_gauge(dir + "/coarse/gauge_eta_centre.csv", true, end_time);
+  n.coarse_u = fit_gauge(dir + "/coarse/gauge_u_centre_z0175.csv", false, end_time);
+  n.fine_eta = fit_gauge(dir + "/fine/gauge_eta_centre.csv", true, end_time);
+  n.fine_u = fit_gauge(dir + "/fine/gauge_u_centre_z0175.csv", false, end_time);
+  return n;
+}
+
+// The fine window follows the coarse one's wave: at dp 0.025 / 0.0125 m over periods 1-2 the
+// first harmonics of eta and u at the centre within 10 % and 6 deg of the coarse window's,
+// and its second harmonic of eta within a factor 1.5 of the coarse's (the pistons following
+// the record's whole flux gave 1.8 times the coarse's at dp 0.02 / 0.01 m; still pistons,
+// -90 % in eta1).
+TEST(NestedWindow, FineWindowFollowsTheCoarseRecord) {
+  const NestedRun n = run_nested("_short", 0.025, 2);
+  ASSERT_EQ(n.coarse_run.status, app::RunStatus::Completed) << n.coarse_run.diagnosis;
+  ASSERT_EQ(n.fine_run.status, app::RunStatus::Completed) << n.fine_run.diagnosis;
+  EXPECT_NEAR(n.fine_eta.amplitude1 / n.coarse_eta.amplitude1, 1.0, 0.10);
+  EXPECT_NEAR(n.fine_u.amplitude1 / n.coarse_u.amplitude1, 1.0, 0.10);
+  EXPECT_NEAR(n.fine_eta.phase1_deg, n.coarse_eta.phase1_deg, 6.0);
+  EXPECT_NEAR(n.fine_u.phase1_deg, n.coarse_u.phase1_deg, 6.0);
+  EXPECT_LT(n.fine_eta.amplitude2 / n.coarse_eta.amplitude2, 1.5);
+}
+
+// dp 0.02 / 0.01 m, 4 periods, fitted over periods 1-4 (docs/WAVES.md, "Nested windows"):
+// measured eta1 -5.1 % and u1 +4.7 % of the coarse window's (u1 +0.6 % of Stokes', the coarse
+// -3.9 %), phases +2.1 and +1.1 deg, eta2 1.03 of the coarse's. The bands are the measured
+// values with a margin: they catch a nesting that gets worse.
+TEST(NestedWindowValidation, FineWindowAtDpDFollowsTheCoarseRecord) {
+  const NestedRun n = run_nested("_long", 0.02, 4);
+  ASSERT_EQ(n.coarse_run.status, app::RunStatus::Completed) << n.coarse_run.diagnosis;
+  ASSERT_EQ(n.fine_run.status, app::RunStatus::Completed) << n.fine_run.diagnosis;
+  EXPECT_NEAR(n.fine_eta.amplitude1 / n.coarse_eta.amplitude1, 1.0, 0.07);
+  EXPECT_NEAR(n.fine_u.amplitude1_error(), 0.0, 0.03);
+  EXPECT_NEAR(n.fine_eta.phase1_deg, n.coarse_eta.phase1_deg, 3.0);
+  EXPECT_NEAR(n.fine_u.phase1_deg, n.coarse_u.phase1_deg, 3.0);
+  EXPECT_NEAR(n.fine_eta.amplitude2 / n.coarse_eta.amplitude2, 1.0, 0.2);
+}
+
+// A record that is not there is a case error naming the element, the attribute and the file.
+TEST(NestedWindow, MissingRecordIsRefused) {
+  const casefile::CaseSpec spec = casefile::parse_case_file(
+      std::string(KELP_SOURCE_DIR) + "/xmlcases/nested_window2d_fine.xml",
+      {"fluid.wave_window.record=/nonexistent/fine.h5"});
+  try {
+    app::run_fluid_case(spec, {});
+    ADD_FAILURE() << "no error";
+  } catch (const casefile::CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("<wave_window>: attribute 'record'"), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("'/nonexistent/fine.h5': no such file"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace kelp::sph

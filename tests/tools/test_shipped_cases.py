@@ -40,7 +40,30 @@ SHORT_END = {
     "wave_window2d": 0.05,
     "wave_window3d": 0.004,
     "stem_in_waves_window": 0.004,
+    "nested_window2d_coarse": 0.05,
+    "nested_window2d_fine": 0.05,
 }
+
+# A case that follows another's nesting record: that case, and its record's file name. The
+# other case runs first (to the same end time) and the record's path is set on the command
+# line.
+RECORD_FROM = {"nested_window2d_fine": ("nested_window2d_coarse", "fine.h5")}
+
+
+def run_case(name, out, end):
+    args = [KELP, "run", os.path.join(SRC, "xmlcases", name + ".xml"), "--out", out,
+            "--threads", os.environ.get("OMP_NUM_THREADS", "1")]
+    if end is not None:
+        args += ["--set", "run.end_time=%g" % end,
+                 "--set", "run.output_interval=%g" % (end / 2)]
+    if name in RECORD_FROM:
+        source, record = RECORD_FROM[name]
+        source_out = os.path.join(out, "record_source")
+        r = run_case(source, source_out, end)
+        if r.returncode != 0:
+            return r
+        args += ["--set", "fluid.wave_window.record=" + os.path.join(source_out, record)]
+    return subprocess.run(args, capture_output=True, text=True, timeout=36000)
 
 
 def shipped():
@@ -66,13 +89,8 @@ class ShippedCases(unittest.TestCase):
             if ONLY and name != ONLY:
                 continue
             with self.subTest(case=name), tempfile.TemporaryDirectory() as out:
-                args = [KELP, "run", os.path.join(SRC, "xmlcases", name + ".xml"), "--out", out,
-                        "--threads", os.environ.get("OMP_NUM_THREADS", "1")]
                 end = SHORT_END.get(name) if MODE == "short" else None
-                if end is not None:
-                    args += ["--set", "run.end_time=%g" % end,
-                             "--set", "run.output_interval=%g" % (end / 2)]
-                r = subprocess.run(args, capture_output=True, text=True, timeout=36000)
+                r = run_case(name, out, end)
                 self.assertEqual(r.returncode, 0, r.stdout[-3000:] + r.stderr[-3000:])
                 self.assertIn("kelp: completed", r.stdout + r.stderr)
                 h5 = os.path.join(out, "fluid.h5")
