@@ -562,6 +562,8 @@ class FluidScene : public RunScene {
     log << "kelp: results in " << options_.output_dir << "/ (fluid.h5, fluid.xmf";
     for (const sph::GaugeSpec<D>& g : gauges_->gauges())
       log << ", gauge_" << g.name << ".csv";
+    for (const sph::NestingRecordSceneSpec& r : spec_.fluid->nesting_records)
+      log << ", " << r.name << ".h5";
     if (paddle_)
       log << ", paddle.csv";
     for (const WindowPistonDriver& w : window_pistons_)

@@ -312,6 +312,12 @@ WindowReport analyse_window_run(const casefile::CaseSpec& spec, const std::strin
     throw casefile::CaseError(where + "no <wave_window>: nothing to compare with");
   const sph::FluidSceneSpec& f = *spec.fluid;
   const sph::WaveWindowSceneSpec& w = *f.wave_window;
+  if (w.source != sph::WindowSource::Stokes) {
+    throw casefile::CaseError(spec.file + ":" + std::to_string(w.line) +
+                              ": <wave_window source=\"record\">: kelp waves compares a window's "
+                              "gauges with its Stokes wave, and this window follows a nesting "
+                              "record; compare its gauges with the recording run's");
+  }
   if (options.waves < 1)
     throw std::invalid_argument("kelp waves: --waves must be >= 1");
   if (f.tanks.size() != 1)

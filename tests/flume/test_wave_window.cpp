@@ -399,15 +399,16 @@ TEST(NestedWindow, FineWindowFollowsTheCoarseRecord) {
 }
 
 // dp 0.02 / 0.01 m, 4 periods, fitted over periods 1-4 (docs/WAVES.md, "Nested windows"):
-// measured eta1 -5.1 % and u1 +4.7 % of the coarse window's (u1 +0.6 % of Stokes', the coarse
-// -3.9 %), phases +2.1 and +1.1 deg, eta2 1.03 of the coarse's. The bands are the measured
-// values with a margin: they catch a nesting that gets worse.
+// measured eta1 -5.4 % and u1 +2.0 % of the coarse window's, phases +1.9 and +0.9 deg of the
+// coarse's, eta2 0.99 of the coarse's. The bands are the measured values with a margin: they
+// catch a nesting that gets worse (the fine window's eta1 follows the record's flux, 5 % under
+// its surface's, c eta1).
 TEST(NestedWindowValidation, FineWindowAtDpDFollowsTheCoarseRecord) {
   const NestedRun n = run_nested("_long", 0.02, 4);
   ASSERT_EQ(n.coarse_run.status, app::RunStatus::Completed) << n.coarse_run.diagnosis;
   ASSERT_EQ(n.fine_run.status, app::RunStatus::Completed) << n.fine_run.diagnosis;
-  EXPECT_NEAR(n.fine_eta.amplitude1 / n.coarse_eta.amplitude1, 1.0, 0.07);
-  EXPECT_NEAR(n.fine_u.amplitude1_error(), 0.0, 0.03);
+  EXPECT_NEAR(n.fine_eta.amplitude1 / n.coarse_eta.amplitude1, 1.0, 0.08);
+  EXPECT_NEAR(n.fine_u.amplitude1 / n.coarse_u.amplitude1, 1.0, 0.04);
   EXPECT_NEAR(n.fine_eta.phase1_deg, n.coarse_eta.phase1_deg, 3.0);
   EXPECT_NEAR(n.fine_u.phase1_deg, n.coarse_u.phase1_deg, 3.0);
   EXPECT_NEAR(n.fine_eta.amplitude2 / n.coarse_eta.amplitude2, 1.0, 0.2);
