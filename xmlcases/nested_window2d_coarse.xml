@@ -5,7 +5,7 @@
   1.8 m window at dp = 0.02 m, with a nesting record of the free surface and the velocity over
   x = -0.4 ... 0.4 m (every 0.01 m, every 0.01 s) for xmlcases/nested_window2d_fine.xml to
   follow at dp = 0.01 m. Gauges at x = 0: elevation, and u at z = 0.175 m.
-     kelp run xmlcases/nested_window2d_coarse.xml --out out/nested_coarse
+  Run it with kelp run and the output folder out/nested_coarse (the fine level's default).
 -->
 <kelp name="nested_window2d_coarse" description="Coarse level of a nested 2D window, dp 0.02 m">
   <gravity acceleration="0 0 -9.81"/>

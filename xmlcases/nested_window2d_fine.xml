@@ -4,11 +4,10 @@
   0.6 m window at dp = 0.01 m that follows the nesting record 'fine' of
   xmlcases/nested_window2d_coarse.xml (dp = 0.02 m) instead of a Stokes wave: its fluid
   starts from the record's field at t = 0, its relaxation zones (0.1 m) pull towards the
-  record's velocity and its pistons follow the record's volume flux. Run the coarse level
-  first, then (the record's path relative to this file's folder, or absolute):
-     kelp run xmlcases/nested_window2d_coarse.xml --out out/nested_coarse
-     kelp run xmlcases/nested_window2d_fine.xml --out out/nested_fine
-  Gauges at x = 0 as in the coarse level.
+  record's velocity and its pistons follow the record's low-passed flux. Run the coarse level
+  first, with kelp run and the output folder out/nested_coarse, then this one (the record's
+  path is relative to this file's folder; the kelp run option set changes it, e.g. set
+  fluid.wave_window.record=/abs/path/fine.h5). Gauges at x = 0 as in the coarse level.
 -->
 <kelp name="nested_window2d_fine" description="Fine level of a nested 2D window, dp 0.01 m">
   <gravity acceleration="0 0 -9.81"/>

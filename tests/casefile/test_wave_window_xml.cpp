@@ -190,11 +190,12 @@ TEST(CasefileWaveWindow, RecordSourceTakesItsOwnAttributes) {
   EXPECT_FALSE(spec.fluid->wave_window->piston_cutoff);
   std::string e = kc::test::error_of(
       with("height=\"0.09\" period=\"1.4\"", "source=\"record\""), "window.xml");
-  expect_has(e, "window.xml:7: <wave_window>: missing attribute 'record'");
+  expect_has(e, "window.xml:7: <wave_window> in <fluid>: missing attribute 'record'");
   expect_has(e, "'record' required with source=\"record\"");
   e = kc::test::error_of(with("<wave_window ", "<wave_window source=\"record\" record=\"r.h5\" "),
                          "window.xml");
-  expect_has(e, "window.xml:7: <wave_window>: attribute 'height' = '0.09' is not allowed with "
+  expect_has(e, "window.xml:7: <wave_window> in <fluid>: attribute 'height' = '0.09' is not "
+                "allowed with "
                 "source=\"record\"");
   e = kc::test::error_of(with("period=\"1.4\"", "period=\"1.4\" record_start=\"1\""),
                          "window.xml");
