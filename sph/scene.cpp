@@ -791,12 +791,8 @@ void Builder<D>::check_window_ends(const WaveWindowSceneSpec& w, const hydro::St
                " m) is not the <domain>'s periodic length " + num(domain_length) +
                " m; allowed: the tank spanning the domain along x");
     }
-    if (!stokes) {
-      fail(w.line, where,
-           "ends=\"periodic\" with source=\"record\": a recorded field is not periodic along "
-           "the window; allowed: ends=\"pistons\" with a record");
-    }
-    const Real lambda = stokes->wavelength();
+    // A recorded target has pistons (make_window_target): only a Stokes wave has a length.
+    const Real lambda = stokes ? stokes->wavelength() : length;
     const Real waves = std::max(Real(1), std::round(length / lambda));
     if (std::abs(length - waves * lambda) > dp) {
       fail(w.line, where,
