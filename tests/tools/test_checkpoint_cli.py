@@ -215,6 +215,23 @@ class Checkpoint(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         self.assert_bitwise_equal(full, out)
 
+    def test_nesting_record_resumes_bitwise(self):
+        # xmlcases/nested_window2d_coarse.xml (a window writing a <nesting_record>): the record
+        # is cut to the checkpoint's samples and continued.
+        case = os.path.join(SRC, "xmlcases", "nested_window2d_coarse.xml")
+        sets = ["--set", "fluid.deterministic=true", "--set", "run.end_time=0.3",
+                "--set", "run.checkpoint_interval=0.15"]
+        full = os.path.join(self.dir, "nested_full")
+        r = run("run", case, "--out", full, "--quiet", *sets)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        out = os.path.join(self.dir, "nested_killed")
+        kill_once_checkpointed([case, *sets], out, random.uniform(0.0, 0.5))
+        r = run("run", case, "--out", out, "--resume", "--quiet", *sets)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        with h5py.File(os.path.join(out, "fine.h5"), "r") as f:
+            self.assertEqual(f["record/time"].shape, (31,))  # every 0.01 s from 0 to 0.3 s
+        self.assert_bitwise_equal(full, out)
+
     def test_stem_only_case_resumes_within_the_integrator_tolerance(self):
         full = os.path.join(self.dir, "stem_full")
         r = run("run", CANTILEVER, "--out", full, "--quiet", *STEM_SETS)
