@@ -13,9 +13,10 @@ namespace kelp::io::h5 {
 constexpr hsize_t kChunkFrames = 64;                // frames per chunk, at most
 constexpr std::size_t kMaxChunkBytes = 512 * 1024;  // stays under HDF5's 1 MiB chunk cache
 
-// An empty float64 dataset of shape (0, row...) extendible along the first axis.
+// An empty float64 dataset of shape (0, row...) extendible along the first axis; deflate > 0:
+// its chunks byte-shuffled and compressed at that zlib level (1-9).
 inline Dataset create_series(hid_t group, const char* name, const std::vector<hsize_t>& row,
-                             const std::string& where) {
+                             const std::string& where, unsigned deflate = 0) {
   const std::string what = "creating dataset " + where;
   const int rank = static_cast<int>(row.size()) + 1;
   std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{0};
@@ -30,6 +31,10 @@ inline Dataset create_series(hid_t group, const char* name, const std::vector<hs
   Space space(check_id(H5Screate_simple(rank, dims.data(), maxdims.data()), what));
   Plist dcpl(check_id(H5Pcreate(H5P_DATASET_CREATE), what));
   check(H5Pset_chunk(dcpl.get(), rank, chunk.data()), what);
+  if (deflate > 0) {
+    check(H5Pset_shuffle(dcpl.get()), what);
+    check(H5Pset_deflate(dcpl.get(), deflate), what);
+  }
   return Dataset(check_id(
       H5Dcreate2(group, name, H5T_IEEE_F64LE, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
       what));

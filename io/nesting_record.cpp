@@ -18,6 +18,8 @@ using h5::write_string_attr;
 
 namespace {
 constexpr const char* kGroup = "record";
+// zlib level of the record's fields: most of a column's levels above the water are NaN.
+constexpr unsigned kRecordDeflate = 1;
 
 void write_axis(hid_t group, const char* name, const std::vector<double>& v,
                 const std::string& where) {
@@ -90,8 +92,8 @@ struct NestingRecordWriter::Impl {
     write_axis(group.get(), "z", info.z, where);
     time = create_series(group.get(), "time", {}, where + "/time");
     surface = create_series(group.get(), "surface", column_row(), where + "/surface");
-    u = create_series(group.get(), "u", grid_row(), where + "/u");
-    w = create_series(group.get(), "w", grid_row(), where + "/w");
+    u = create_series(group.get(), "u", grid_row(), where + "/u", kRecordDeflate);
+    w = create_series(group.get(), "w", grid_row(), where + "/w", kRecordDeflate);
     flush();
   }
 
