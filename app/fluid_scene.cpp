@@ -31,6 +31,10 @@ std::string coupling_where(const casefile::CaseSpec& spec, const casefile::StemC
          (stem.coupling.line > 0 ? "<coupling> in " : "") + casefile::stem_label(stem) + ": ";
 }
 
+constexpr const char* kAllowedRecord =
+    "; allowed: the <name>.h5 of a coarser run's <nesting_record>, relative to the case file's "
+    "folder or absolute";
+
 // A window with source="record": its record read (io/ owns the file), checked against the
 // run's end time.
 std::shared_ptr<const sph::RecordedWindowTarget> read_window_record(
@@ -41,9 +45,10 @@ std::shared_ptr<const sph::RecordedWindowTarget> read_window_record(
     target = std::make_shared<sph::RecordedWindowTarget>(
         io::read_nesting_record(w.record_path), w.record_start, w.piston_cutoff.value_or(0.0));
   } catch (const io::OutputError& e) {
-    throw casefile::CaseError(where + "attribute 'record': " + e.what());
+    throw casefile::CaseError(where + "attribute 'record': " + e.what() + kAllowedRecord);
   } catch (const std::invalid_argument& e) {
-    throw casefile::CaseError(where + "attribute 'record': '" + w.record_path + "': " + e.what());
+    throw casefile::CaseError(where + "attribute 'record': '" + w.record_path + "': " + e.what() +
+                              kAllowedRecord);
   }
   const double end_time = spec.run.end_time;
   if (end_time > target->last_time() + 1e-9) {
