@@ -42,12 +42,15 @@ SHORT_END = {
     "stem_in_waves_window": 0.004,
     "nested_window2d_coarse": 0.05,
     "nested_window2d_fine": 0.05,
+    "nested_window3d_coarse": 0.02,
+    "nested_window3d_fine": 0.02,
 }
 
 # A case that follows another's nesting record: that case, and its record's file name. The
 # other case runs first (to the same end time) and the record's path is set on the command
 # line.
-RECORD_FROM = {"nested_window2d_fine": ("nested_window2d_coarse", "fine.h5")}
+RECORD_FROM = {"nested_window2d_fine": ("nested_window2d_coarse", "fine.h5"),
+               "nested_window3d_fine": ("nested_window3d_coarse", "fine.h5")}
 
 
 def run_case(name, out, end):
