@@ -14,6 +14,9 @@
      dp = D:   the defaults (envelope 2 dp = 0.02 m, 10 segments of 2.5 dp)
      dp = D/2: set fluid.dp=0.005  set stem.coupling.envelope=0.01
      dp = D/4: set fluid.dp=0.0025 set stem.coupling.envelope=0.01 set stem.segments=20
+  The added mass's filter time is 0.1 s: at 0.05 s the stem's lateral sway grows until its
+  segment modes make the run crawl at t = 2.18 s; at 0.1 s it levels off and the run passed
+  2.8 s (docs/WAVES.md; the full 7 s not yet run).
   Gauges (interval 0.01 s) at the stem's x and y = 0.01 m, near the midpoint y = 0 between the
   stem and its periodic image: elevation, and u at z = 0.175 m.
 -->
@@ -24,7 +27,7 @@
   <run mode="dynamic" end_time="7" output_interval="0.07"/>
   <stem name="stem" length="0.25" diameter="0.01" youngs_modulus="0.82e6" poisson_ratio="0.5"
         density="290" segments="10" base="0 0.08 0" direction="0 0 1">
-    <coupling envelope="0.02" lattice="cartesian" fill="filled" added_mass="1" filter_time="0.05"
+    <coupling envelope="0.02" lattice="cartesian" fill="filled" added_mass="1" filter_time="0.1"
               stages="corrector_only"/>
   </stem>
   <fluid dimension="3" dp="0.01" h_swl="0.35" coefsound="10" coefh="1.2" scheme="symplectic"
