@@ -9,7 +9,8 @@
 // particle, so its acoustic frequency exceeds the fluid's CFL limit (docs/COUPLING.md).
 // An unfiltered a* (the previous step's) destabilises it again (delayed feedback of gain
 // M_a/(m + M_a) ~ 1); the filter's lag is itself a negative damping M_a w^2 tau/(1 + w^2 tau^2)
-// that the fluid's dissipation must beat (tau = 0.05 s for light, stiff and coarse stems).
+// that the fluid's dissipation must beat (tau = 0.05-0.1 s for light, stiff and coarse stems;
+// the reference stem in the wave window at dp = D needs 0.1 s, docs/WAVES.md).
 // The rocking of the segments needs the same for their rotation: a rotational added inertia
 // I_a in the model's segment inertia, compensated by I_a alpha* (docs/COUPLING.md).
 #pragma once
