@@ -36,6 +36,21 @@ namespace {
 constexpr double kMiB = 1024.0 * 1024.0;
 constexpr double kPistonRecordInterval = 0.01;  // [s] piston_<side>.csv of a wave window
 
+// "kelp: time per stage: ..." : each stage that took time, as a share of the run's wall time;
+// the rest is output, gauges' files, checkpoints and progress lines.
+void print_stage_times(std::ostream& log, const sph::StageTimes& times, double wall) {
+  if (wall <= 0)
+    return;
+  log << "kelp: time per stage (% of wall):" << std::fixed << std::setprecision(1);
+  for (std::size_t k = 0; k < sph::kStageCount; ++k) {
+    if (times.seconds[k] > 0)
+      log << " " << word_of(static_cast<sph::Stage>(k)) << " " << 100.0 * times.seconds[k] / wall
+          << ",";
+  }
+  log << " output and the rest " << 100.0 * std::max(0.0, wall - times.total()) / wall << "\n"
+      << std::defaultfloat;
+}
+
 // The written particles (all, or fluid only) in id order, and the snapshot of a state.
 template <int D>
 struct FrameMaker {
@@ -538,6 +553,7 @@ class FluidScene : public RunScene {
                   : "")
           << "\n";
     }
+    print_stage_times(log, sim_->stage_times(), s.wall_seconds);
     if (removes()) {
       log << std::setprecision(4) << "kelp: outflow: " << s.removed_particles
           << " fluid particles left the domain and were removed, mass " << s.removed_mass

@@ -1,7 +1,9 @@
 // Benchmark (not a test): an SPH case file (default bench/dambreak3d.xml, DualSPHysics 5.4's 3D
-// dam break) run for a fixed number of steps with 1 and 2 OpenMP threads; prints throughput
-// figures and where one evaluation's time goes.
-// Usage: bench_sph_dambreak [CASE.xml] [steps=10] [--set KEY=VALUE ...]
+// dam break) run for a fixed number of steps with 1 and 2 OpenMP threads, from rest or from the
+// developed flow at a time T (reached once, untimed, then stepped from a copy at each thread
+// count); prints throughput figures, the steps' time per stage (list rebuilds included) and
+// where one evaluation's time goes.
+// Usage: bench_sph_dambreak [CASE.xml] [steps=10] [--developed T] [--set KEY=VALUE ...]
 //   e.g. --set fluid.kernel=wendland --set fluid.scheme=symplectic
 //        --set fluid.deterministic=true --set fluid.neighbour_skin=0 --set fluid.dp=0.012
 #include <omp.h>
@@ -13,6 +15,7 @@
 #include <cstring>
 #include <ctime>
 #include <exception>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,10 +32,13 @@ int main(int argc, char** argv) {
   std::string case_path = KELP_BENCH_DEFAULT_CASE;
   int steps = 10;
   std::vector<std::string> overrides;
+  double developed_time = 0;  // [s] 0: from rest
   int positional = 0;
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--set") == 0 && a + 1 < argc) {
       overrides.emplace_back(argv[++a]);
+    } else if (std::strcmp(argv[a], "--developed") == 0 && a + 1 < argc) {
+      developed_time = std::atof(argv[++a]);
     } else if (positional == 0 && std::strstr(argv[a], ".xml") != nullptr) {
       case_path = argv[a];
       ++positional;
@@ -41,8 +47,10 @@ int main(int argc, char** argv) {
       positional = 2;
     }
   }
-  if (steps < 1) {
-    std::fprintf(stderr, "usage: %s [CASE.xml] [steps>=1] [--set KEY=VALUE ...]\n", argv[0]);
+  if (steps < 1 || developed_time < 0) {
+    std::fprintf(stderr,
+                 "usage: %s [CASE.xml] [steps>=1] [--developed T>=0] [--set KEY=VALUE ...]\n",
+                 argv[0]);
     return 1;
   }
   Scene<3> scene;
@@ -65,17 +73,34 @@ int main(int argc, char** argv) {
       case_path.c_str(), opt.dp, kelp::word_of(opt.kernel), kelp::word_of(opt.scheme), steps,
       opt.deterministic ? "deterministic" : "default (pair-once)", opt.neighbour_skin);
   const int max_threads = omp_get_max_threads();
+  std::optional<Simulation<3>> developed;
+  if (developed_time > 0) {
+    const auto w0 = std::chrono::steady_clock::now();
+    developed.emplace(scene.particles, scene.model, dom);
+    try {
+      developed->advance_to(developed_time);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "the run to t = %g s failed: %s\n", developed_time, e.what());
+      return 1;
+    }
+    std::printf("developed flow: t = %g s after %ld steps (%.1f s wall, %d threads)\n",
+                developed->time(), developed->steps(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count(),
+                max_threads);
+  }
   for (int threads : {1, 2}) {
     if (threads > max_threads && threads > 1)
       break;
     omp_set_num_threads(threads);
     auto t_build = std::chrono::steady_clock::now();
-    Simulation<3> sim(scene.particles, scene.model, dom);
+    Simulation<3> sim =
+        developed ? Simulation<3>(*developed) : Simulation<3>(scene.particles, scene.model, dom);
     const std::size_t n = sim.particles().size();
     const std::size_t nf = sim.particles().count(ParticleKind::Fluid);
     sim.step();  // warm-up (first touch, allocations), not timed
     const long inter0 = sim.interactions();
     const long builds0 = sim.rates().list.builds;
+    const StageTimes times0 = sim.stage_times();
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < steps; ++k)
       sim.step();
@@ -84,12 +109,21 @@ int main(int argc, char** argv) {
     const double setup = std::chrono::duration<double>(t0 - t_build).count();
     const double inter = static_cast<double>(sim.interactions() - inter0);
     std::printf(
-        "threads %d: particles %zu (fluid %zu), steps %d, wall %.3f s (setup+warm-up %.2f s), "
-        "%.3g particle-steps/s, %.3g interactions/s (%.1f per particle per evaluation), "
-        "dt %.3g s, %ld neighbour-list builds\n",
-        threads, n, nf, steps, wall, setup, static_cast<double>(n) * steps / wall, inter / wall,
+        "threads %d: particles %zu (fluid %zu), t = %.4g s, steps %d, wall %.3f s (setup+warm-up "
+        "%.2f s), %.3g particle-steps/s, %.3g fluid-particle-steps/s, %.3g interactions/s "
+        "(%.1f per particle per evaluation), dt %.3g s, %ld neighbour-list builds\n",
+        threads, n, nf, sim.time(), steps, wall, setup, static_cast<double>(n) * steps / wall,
+        static_cast<double>(nf) * steps / wall, inter / wall,
         inter / (static_cast<double>(n) * steps * (opt.scheme == TimeScheme::Verlet ? 1 : 2)),
         sim.last_dt().dt, sim.rates().list.builds - builds0);
+    const StageTimes spent = sim.stage_times().since(times0);
+    std::printf("  time per stage of the %d steps (%% of wall):", steps);
+    for (std::size_t k = 0; k < kStageCount; ++k) {
+      if (spent.seconds[k] > 0)
+        std::printf(" %s %.1f,", kelp::word_of(static_cast<Stage>(k)),
+                    100.0 * spent.seconds[k] / wall);
+    }
+    std::printf(" rest %.1f\n", 100.0 * std::max(0.0, wall - spent.total()) / wall);
     // Where the time goes: the stages of one evaluation, timed separately on the same state.
     const auto& p = sim.particles();
     CellGrid<3> grid(dom, 2.0 * sim.model().h, 2);

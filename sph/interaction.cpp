@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -959,6 +960,7 @@ void build_neighbour_list(const ParticleSet<D>& p, const FluidModel<D>& model, c
   const std::size_t n = p.size();
   if (n >= std::size_t(0xffffffffu))
     throw std::length_error("neighbour list: more than 2^32 - 1 particles");
+  const auto started = std::chrono::steady_clock::now();
   list.skin = effective_skin(model, dom);
   list.radius = 2.0 * model.h + list.skin;
   if (!list.grid || list.grid->cell_size(0) < 0.5 * list.radius ||
@@ -1081,6 +1083,8 @@ void build_neighbour_list(const ParticleSet<D>& p, const FluidModel<D>& model, c
     offset += list.part_size[t];
   }
   ++list.builds;
+  list.build_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 }
 
 // Share of the move towards the speed-balanced split taken per evaluation (damps the

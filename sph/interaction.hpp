@@ -64,6 +64,7 @@ struct NeighbourList {
   Real radius = 0;                      // [m] 2h + skin
   Real skin = 0;                        // [m]
   long builds = 0;                      // number of builds so far
+  double build_seconds = 0;             // [s] wall time of those builds
   std::vector<std::vector<Real>> sums;  // per-thread sums of the pass (n records of D + 2)
   std::vector<std::vector<std::uint32_t>> parts;  // per-thread rows of the build
   std::vector<std::size_t> part_size;

@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "sph/mdbc.hpp"
 
@@ -66,6 +68,7 @@ void Simulation<D>::reorder() {
   // While the neighbour list stays valid its order is kept; reordered when it is rebuilt.
   if (neighbour_list_reusable(p_, model_, rates_))
     return;
+  const ScopedStage timed(times_, Stage::Reorder);
   grid_.build(p_.pos);
   const std::vector<std::size_t> order = grid_.order();
   p_.permute(order);
@@ -78,22 +81,38 @@ void Simulation<D>::evaluate(Real t) {
   // The default pass bins with its own list; the grid is for mDBC, the deterministic pass and
   // the SPS pass.
   const bool sps = model_.opt.turbulence == Turbulence::Sps;
-  if (model_.opt.deterministic || model_.opt.boundary == BoundaryMethod::Mdbc || sps)
+  const bool mdbc = model_.opt.boundary == BoundaryMethod::Mdbc;
+  if (model_.opt.deterministic || mdbc || sps) {
+    const ScopedStage timed(times_, mdbc ? Stage::Mdbc : Stage::Interaction);
     grid_.build(p_.pos);
+  }
   // mDBC: boundary densities from their ghost nodes at the current positions (the
   // integrators leave these boundary densities alone, see keeps_mdbc_density).
-  if (model_.opt.boundary == BoundaryMethod::Mdbc)
+  if (mdbc) {
+    const ScopedStage timed(times_, Stage::Mdbc);
     update_mdbc_density(p_, grid_, model_);
-  compute_rates(p_, grid_, model_, rates_);
+  }
+  const double built_before = rates_.list.build_seconds;
+  {
+    const ScopedStage timed(times_, Stage::Interaction);
+    compute_rates(p_, grid_, model_, rates_);
+  }
+  const double built = rates_.list.build_seconds - built_before;
+  times_[Stage::Interaction] -= built;
+  times_[Stage::ListBuild] += built;
   // SPS turbulence: velocity gradients -> SPS stress -> its divergence added to rates_.acc.
-  if (sps)
+  if (sps) {
+    const ScopedStage timed(times_, Stage::Sps);
     apply_sps(p_, grid_, model_, sps_, rates_);
+  }
   interactions_ += rates_.interactions;
+  const ScopedStage timed(times_, Stage::Guards);
   check_rates(p_, rates_, StepContext{t, steps_, steps_ > 0 ? &dt_ : nullptr, true});
 }
 
 template <int D>
 void Simulation<D>::impose_motion(Real t, StepStage stage) {
+  const ScopedStage timed(times_, Stage::Boundaries);
   if (!motions_.empty()) {
     for (std::size_t i = 0; i < p_.size(); ++i) {
       if (p_.kind[i] != ParticleKind::MovingBoundary)
@@ -111,6 +130,7 @@ void Simulation<D>::impose_motion(Real t, StepStage stage) {
 
 template <int D>
 void Simulation<D>::wrap_periodic() {
+  const ScopedStage timed(times_, Stage::Integrate);
   for (auto& x : p_.pos)
     grid_.wrap(x);
 }
@@ -138,9 +158,10 @@ void Simulation<D>::clamp_boundary_density(std::size_t i) {
 template <int D>
 void Simulation<D>::symplectic_step(Real dt) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p_.size());
+  const Real half = 0.5 * dt;
+  std::optional<ScopedStage> timed(std::in_place, times_, Stage::Integrate);
   const std::vector<Vec<D>> x0 = p_.pos, v0 = p_.vel;
   const std::vector<Real> r0 = p_.rho;
-  const Real half = 0.5 * dt;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (!keeps_mdbc_density(static_cast<std::size_t>(i)))
@@ -152,9 +173,11 @@ void Simulation<D>::symplectic_step(Real dt) {
       clamp_boundary_density(static_cast<std::size_t>(i));
     }
   }
+  timed.reset();
   impose_motion(time_ + half, StepStage::Predictor);
   wrap_periodic();
   evaluate(time_ + half);
+  timed.emplace(times_, Stage::Integrate);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Real eps = -rates_.drho[i] / p_.rho[i] * dt;
@@ -167,6 +190,7 @@ void Simulation<D>::symplectic_step(Real dt) {
       clamp_boundary_density(static_cast<std::size_t>(i));
     }
   }
+  timed.reset();
   impose_motion(time_ + dt, StepStage::Corrector);
   wrap_periodic();
 }
@@ -183,6 +207,7 @@ void Simulation<D>::verlet_step(Real dt) {
   if (euler)
     verlet_count_ = 0;
   const Real dt2 = 0.5 * dt * dt;
+  std::optional<ScopedStage> timed(std::in_place, times_, Stage::Integrate);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Vec<D> v = p_.vel[i];
@@ -199,6 +224,7 @@ void Simulation<D>::verlet_step(Real dt) {
     vel_prev_[i] = v;
     rho_prev_[i] = rho;
   }
+  timed.reset();
   impose_motion(time_ + dt, StepStage::Whole);
   wrap_periodic();
 }
@@ -254,23 +280,31 @@ template <int D>
 void Simulation<D>::step(Real dt_cap) {
   if (steps_ % model_.opt.reorder_every == 0)
     reorder();
-  for (auto& modifier : modifiers_)
-    modifier->before_step(time_, p_);
+  {
+    const ScopedStage timed(times_, Stage::Modifiers);
+    for (auto& modifier : modifiers_)
+      modifier->before_step(time_, p_);
+  }
   evaluate(time_);
+  std::optional<ScopedStage> timed(std::in_place, times_, Stage::TimeStep);
   dt_ = choose_dt(p_, rates_, model_);
   const StepContext ctx{time_, steps_, &dt_};
   check_dt(p_, rates_, model_, ctx);
+  timed.reset();
   const Real dt = dt_cap > 0 ? std::min(dt_.dt, dt_cap) : dt_.dt;
   if (model_.opt.scheme == TimeScheme::Symplectic) {
     symplectic_step(dt);
   } else {
     verlet_step(dt);
   }
+  timed.emplace(times_, Stage::Modifiers);
   for (auto& modifier : modifiers_)
     modifier->after_step(time_ + dt, dt, p_);
+  timed.emplace(times_, Stage::Guards);
   if (model_.opt.outflow == Outflow::Remove)
     remove_outflow(ctx, time_ + dt);
   check_state(p_, grid_.domain(), ctx);
+  timed.reset();
   time_ += dt;
   ++steps_;
 }

@@ -14,6 +14,7 @@
 #include "sph/neighbour_grid.hpp"
 #include "sph/particles.hpp"
 #include "sph/sps.hpp"
+#include "sph/stage_times.hpp"
 #include "sph/time_step.hpp"
 
 namespace kelp::sph {
@@ -91,6 +92,8 @@ class Simulation {
   long steps() const { return steps_; }
   const DtChoice& last_dt() const { return dt_; }
   long interactions() const { return interactions_; }  // summed pair evaluations so far
+  // Wall time of each stage of the steps so far (sph/stage_times.hpp; not checkpointed).
+  const StageTimes& stage_times() const { return times_; }
   const FluidModel<D>& model() const { return model_; }
   const ParticleSet<D>& particles() const { return p_; }
   // Rates of the latest evaluation (slots as in particles() at that evaluation).
@@ -145,6 +148,7 @@ class Simulation {
   Real time_ = 0;
   long steps_ = 0;
   long interactions_ = 0;
+  StageTimes times_;
   std::vector<RemovedParticle<D>> removed_;
   Real removed_mass_ = 0;
   Real initial_fluid_mass_ = 0;

@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <random>
 
@@ -226,6 +227,35 @@ TEST(SphInteraction, ReusedListHoldsEveryPairDuringADamBreak) {
   EXPECT_GT(sim.rates().list.builds, 10);  // the flow is fast enough to need rebuilds
   EXPECT_GT(reused, 100);
   EXPECT_LT(worst, kSinglePrecisionRateTolerance);
+}
+
+// The stage timer (Simulation::stage_times) accounts for the steps: every stage's time is
+// non-negative, the list build's is positive exactly when the list was built, and the stages
+// sum to the steps' wall time less the loop's own overhead.
+TEST(SphInteraction, StageTimesAccountForTheSteps) {
+  FluidOptions<2> opt;
+  opt.dp = 0.01;
+  opt.h_swl = 0.2;
+  ParticleSet<2> p;
+  add_box<2>(p, ParticleKind::Fluid, {Vec<2>(0, 0), Vec<2>(0.1, 0.2)}, opt.dp, opt.rho0);
+  add_tank<2>(p, {Vec<2>(0, 0), Vec<2>(0.5, 0.25)}, opt.dp, opt.rho0, 3);
+  Domain<2> dom;
+  dom.lo = Vec<2>(-4 * opt.dp, -4 * opt.dp);
+  dom.hi = Vec<2>(0.5 + 4 * opt.dp, 0.4);
+  Simulation<2> sim(std::move(p), opt, dom);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (sim.time() < 0.1)
+    sim.step();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const StageTimes& times = sim.stage_times();
+  for (std::size_t k = 0; k < kStageCount; ++k)
+    EXPECT_GE(times.seconds[k], 0.0) << word_of(static_cast<Stage>(k));
+  ASSERT_GT(sim.rates().list.builds, 1);
+  EXPECT_GT(times[Stage::ListBuild], 0.0);
+  EXPECT_GT(times[Stage::Interaction], 0.0);
+  EXPECT_EQ(times[Stage::Mdbc], 0.0);  // DBC
+  EXPECT_LE(times.total(), wall);
+  EXPECT_GT(times.total(), 0.5 * wall);
 }
 
 // Single precision must not cost position accuracy over long runs (positions are integrated
