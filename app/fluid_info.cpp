@@ -93,6 +93,14 @@ void print_scene_extras(const casefile::CaseSpec& spec, const sph::Scene<D>& sce
           << ", Ursell HL^2/h^3 = " << t->ursell() << "\n";
       out << "    resolution: H/dp = " << t->height() / dp << ", h/dp = " << h / dp
           << ", lambda/dp = " << t->wavelength() / dp << "\n";
+    } else if (const auto* sea =
+                   dynamic_cast<const sph::JonswapWindowTarget*>(scene.window_target.get())) {
+      const hydro::JonswapSpec& j = sea->sea().spec();
+      out << "    target: a linear JONSWAP sea Hs = " << j.hs << " m, Tp = " << j.tp
+          << " s, gamma = " << j.gamma << ", " << j.components << " components, seed " << j.seed
+          << ", h = " << h << " m (Hm0 of the components " << 4 * std::sqrt(sea->sea().m0())
+          << " m; repeats after " << 1 / sea->sea().df() << " s)\n";
+      out << "    resolution: Hs/dp = " << j.hs / dp << ", h/dp = " << h / dp << "\n";
     } else if (const auto* record =
                    dynamic_cast<const sph::RecordedWindowTarget*>(scene.window_target.get())) {
       const sph::WindowRecordSamples& r = record->samples();

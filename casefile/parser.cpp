@@ -965,6 +965,17 @@ std::optional<T> optional_real(const Node& n, const std::string& a) {
   return static_cast<T>(std::get<double>(n.values.at(a)));
 }
 
+// The JONSWAP sea of a <wavemaker wave="jonswap"> or a <wave_window source="jonswap">.
+hydro::JonswapSpec jonswap_of(const Node& n) {
+  hydro::JonswapSpec j;
+  j.hs = real_at(n, "hs");
+  j.tp = real_at(n, "tp");
+  j.gamma = real_at(n, "gamma");
+  j.seed = static_cast<std::uint64_t>(int_at(n, "seed"));
+  j.components = static_cast<int>(int_at(n, "components"));
+  return j;
+}
+
 sph::FluidSceneSpec build_fluid(const Node& n, const std::string& file) {
   sph::FluidSceneSpec f;
   f.file = file;
@@ -1084,11 +1095,7 @@ sph::FluidSceneSpec build_fluid(const Node& n, const std::string& file) {
         w.height = real_at(*c, "height");
         w.period = real_at(*c, "period");
       } else {
-        w.jonswap.hs = real_at(*c, "hs");
-        w.jonswap.tp = real_at(*c, "tp");
-        w.jonswap.gamma = real_at(*c, "gamma");
-        w.jonswap.seed = static_cast<std::uint64_t>(int_at(*c, "seed"));
-        w.jonswap.components = static_cast<int>(int_at(*c, "components"));
+        w.jonswap = jonswap_of(*c);
       }
       w.depth = optional_real<double>(*c, "depth");
       w.ramp_periods = real_at(*c, "ramp_periods");
@@ -1124,6 +1131,8 @@ sph::FluidSceneSpec build_fluid(const Node& n, const std::string& file) {
     } else if (tag == "wave_window") {
       sph::WaveWindowSceneSpec w;
       w.source = checked_value_of<sph::WindowSource>(str_at(*c, "source"));
+      if (w.source == sph::WindowSource::Jonswap)
+        w.jonswap = jonswap_of(*c);
       if (w.source == sph::WindowSource::Record) {
         w.record_path = case_relative_path(file, trim(str_at(*c, "record")));
         w.record_start = real_at(*c, "record_start");

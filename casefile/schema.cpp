@@ -145,6 +145,32 @@ RuleDef required_when(std::string a, std::string b, E value) {
   return RuleDef{RuleDef::Kind::RequiredWhenWord, std::move(a), std::move(b), word_of(value), ""};
 }
 
+// A JONSWAP sea's attributes (hs, tp, gamma, seed, components; hydro::JonswapSpec), given only
+// when the word attribute `word_attr` reads `value` (`when` opens each doc); with `required`,
+// hs and tp are required then.
+template <class E>
+void add_jonswap_attributes(ElementDef& e, const std::string& when, const char* word_attr, E value,
+                            bool required) {
+  const hydro::JonswapSpec defaults;
+  const std::string needed = required ? "" : " (required)";
+  e.attrs.push_back(
+      real("hs", "m", greater_than(0.0), when + "significant wave height Hm0" + needed + "."));
+  e.attrs.push_back(real("tp", "s", greater_than(0.0), when + "peak period" + needed + "."));
+  e.attrs.push_back(
+      with_default(real("gamma", "", at_least(1.0), when + "peak enhancement factor."),
+                   format_real(defaults.gamma)));
+  e.attrs.push_back(with_default(integer("seed", at_least(0), when + "seed of the random phases."),
+                                 format_int(static_cast<long>(defaults.seed))));
+  e.attrs.push_back(with_default(integer("components", at_least(1), when + "number of components."),
+                                 format_int(defaults.components)));
+  for (const char* a : {"hs", "tp", "gamma", "seed", "components"})
+    e.rules.push_back(only_when(a, word_attr, value));
+  if (required) {
+    e.rules.push_back(required_when("hs", word_attr, value));
+    e.rules.push_back(required_when("tp", word_attr, value));
+  }
+}
+
 // The Morison coefficients of a sub-resolution stem or a canopy (`when` opens each doc, e.g.
 // "model morison: "): the drag law of <hydrodynamics> (C_D = cd, or Luhar & Nepf's of kc)
 // and the added-mass coefficient; the rules that tie cd and kc to the drag law.
@@ -499,14 +525,6 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
       with_default(real("ramp_periods", "", at_least(0.0),
                         "Ramp-up time in wave periods (jonswap: peak periods)."),
                    format_real(wave_defaults.ramp_periods)),
-      real("hs", "m", greater_than(0.0), "JONSWAP: significant wave height Hm0 (required)."),
-      real("tp", "s", greater_than(0.0), "JONSWAP: peak period (required)."),
-      with_default(real("gamma", "", at_least(1.0), "JONSWAP: peak enhancement factor."),
-                   format_real(jonswap_defaults.gamma)),
-      with_default(integer("seed", at_least(0), "JONSWAP: seed of the random phases."),
-                   format_int(static_cast<long>(jonswap_defaults.seed))),
-      with_default(integer("components", at_least(1), "JONSWAP: number of components."),
-                   format_int(jonswap_defaults.components)),
       required(real("x", "m", Range{}, "Rest position of the paddle face (the fluid side).")),
       with_default(
           integer("layers", between(1, false, 20, false), "Paddle thickness in particle layers."),
@@ -535,12 +553,8 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
       only_when("second_order", "wave", sph::WaveKind::Regular),
       only_when("height", "wave", sph::WaveKind::Regular),
       only_when("period", "wave", sph::WaveKind::Regular),
-      only_when("hs", "wave", sph::WaveKind::Jonswap),
-      only_when("tp", "wave", sph::WaveKind::Jonswap),
-      only_when("gamma", "wave", sph::WaveKind::Jonswap),
-      only_when("seed", "wave", sph::WaveKind::Jonswap),
-      only_when("components", "wave", sph::WaveKind::Jonswap),
   };
+  add_jonswap_attributes(wm, "JONSWAP: ", "wave", sph::WaveKind::Jonswap, false);
   s.push_back(wm);
 
   const sph::DampingZoneSceneSpec damping_defaults;
@@ -611,8 +625,11 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
       "wave, JONSWAP seas.";
   ww.attrs = {
       with_default(word("source", words_of<sph::WindowSource>(),
-                        "stokes: the Stokes wave of order, height, period and phase; record: "
-                        "the nesting record 'record' of a coarser run."),
+                        "stokes: the Stokes wave of order, height, period and phase; jonswap: "
+                        "a linear JONSWAP sea of hs, tp, gamma, seed and components "
+                        "(hydro::JonswapSea, as the <wavemaker>'s, theta_i = k_i (x - x0) - "
+                        "omega_i t - phi_i); record: the nesting record 'record' of a coarser "
+                        "run."),
                    word_of(window_defaults.source)),
       text("record",
            "source=\"record\": path of the coarser run's <nesting_record> file (<name>.h5), "
@@ -636,7 +653,8 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
       with_default(
           real("phase", "rad", Range{}, "Phase at x0 and t = 0 (0: a crest at x0 at t = 0)."),
           format_real(window_defaults.phase)),
-      real("x0", "m", Range{}, "Reference x of the phase. Absent: the window's centre."),
+      real("x0", "m", Range{},
+           "Reference x of the phase (stokes, jonswap). Absent: the window's centre."),
       required(real("zone", "m", greater_than(0.0),
                     "Length of each relaxation zone, from each end inwards (less than half the "
                     "window).")),
@@ -669,21 +687,22 @@ void add_fluid_elements(std::vector<ElementDef>& s) {
                            "ends=\"pistons\": piston thickness in particle layers."),
                    format_int(window_defaults.piston_layers)),
   };
-  ww.rules = {
-      required_when("height", "source", sph::WindowSource::Stokes),
-      required_when("period", "source", sph::WindowSource::Stokes),
-      only_when("height", "source", sph::WindowSource::Stokes),
-      only_when("period", "source", sph::WindowSource::Stokes),
-      only_when("phase", "source", sph::WindowSource::Stokes),
-      only_when("x0", "source", sph::WindowSource::Stokes),
-      required_when("record", "source", sph::WindowSource::Record),
-      only_when("record", "source", sph::WindowSource::Record),
-      only_when("record_start", "source", sph::WindowSource::Record),
-      only_when("piston_cutoff", "source", sph::WindowSource::Record),
-      only_when("start", "ends", sph::WindowEnds::Pistons),
-      only_when("end", "ends", sph::WindowEnds::Pistons),
-      only_when("piston_layers", "ends", sph::WindowEnds::Pistons),
-  };
+  add_jonswap_attributes(ww, "source=\"jonswap\": ", "source", sph::WindowSource::Jonswap, true);
+  ww.rules.insert(ww.rules.end(),
+                  {
+                      required_when("height", "source", sph::WindowSource::Stokes),
+                      required_when("period", "source", sph::WindowSource::Stokes),
+                      only_when("height", "source", sph::WindowSource::Stokes),
+                      only_when("period", "source", sph::WindowSource::Stokes),
+                      only_when("phase", "source", sph::WindowSource::Stokes),
+                      required_when("record", "source", sph::WindowSource::Record),
+                      only_when("record", "source", sph::WindowSource::Record),
+                      only_when("record_start", "source", sph::WindowSource::Record),
+                      only_when("piston_cutoff", "source", sph::WindowSource::Record),
+                      only_when("start", "ends", sph::WindowEnds::Pistons),
+                      only_when("end", "ends", sph::WindowEnds::Pistons),
+                      only_when("piston_layers", "ends", sph::WindowEnds::Pistons),
+                  });
   s.push_back(ww);
 }
 

@@ -185,6 +185,7 @@ class JonswapSea {
   double wave_number(std::size_t i) const { return k_[i]; }   // [1/m]
   double df() const { return df_; }                           // [Hz]
   double depth() const { return depth_; }                     // [m]
+  double x_reference() const { return x_paddle_; }            // [m] x of theta's origin
   // Zeroth moment of the discrete sea, sum a_i^2 / 2 [m^2]; Hm0 = 4 sqrt(m0).
   double m0() const;
   double eta(double x, double t) const;  // [m]

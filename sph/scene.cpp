@@ -966,17 +966,29 @@ std::shared_ptr<const WindowTarget> Builder<D>::make_window_target(const WaveWin
                                                                    Real end) {
   const std::string where = "<wave_window>";
   const Real g = spec_.gravity.norm();
+  if (w.source != WindowSource::Stokes && w.ends != WindowEnds::Pistons) {
+    fail(w.line, where,
+         std::string("source=\"") + word_of(w.source) + "\" with ends=\"" + word_of(w.ends) +
+             "\": the window follows its target's flux through its ends (a " + word_of(w.source) +
+             " target is not periodic along the window); allowed: "
+             "ends=\"pistons\"");
+  }
+  const Real x0 = w.x0 ? *w.x0 : 0.5 * (start + end);
+  if (w.source == WindowSource::Jonswap) {
+    std::optional<hydro::JonswapSea> sea;
+    try {
+      sea.emplace(w.jonswap, depth, g, x0);
+    } catch (const std::invalid_argument& e) {
+      fail(w.line, where, e.what());
+    }
+    scene_.wave_warnings = hydro::wave_validity_warnings(w.jonswap.hs, w.jonswap.tp, depth, g);
+    return std::make_shared<JonswapWindowTarget>(std::move(*sea));
+  }
   if (w.source == WindowSource::Record) {
     const std::string file = "the record '" + w.record_path + "'";
     if (!w.record)
       fail(w.line, where, "source=\"record\": " + file + " was not read");
     const WindowRecordSamples& r = w.record->samples();
-    if (w.ends != WindowEnds::Pistons) {
-      fail(w.line, where,
-           std::string("source=\"record\" with ends=\"") + word_of(w.ends) +
-               "\": the window follows the record's flux through its ends; allowed: "
-               "ends=\"pistons\"");
-    }
     if (std::abs(r.depth - depth) > 0.5 * spec_.dp) {
       fail(w.line, where,
            file + " was recorded at the still water depth " + num(r.depth) +
@@ -1000,7 +1012,7 @@ std::shared_ptr<const WindowTarget> Builder<D>::make_window_target(const WaveWin
   }
   std::optional<hydro::StokesWave> stokes;
   try {
-    stokes.emplace(w.height, w.period, depth, g, w.x0 ? *w.x0 : 0.5 * (start + end), w.phase);
+    stokes.emplace(w.height, w.period, depth, g, x0, w.phase);
   } catch (const std::invalid_argument& e) {
     fail(w.line, where, e.what());
   }

@@ -158,10 +158,12 @@ enum class WindowEnds { Walls, Periodic, Pistons };
 enum class WindowRelaxation { Velocity, VelocityDensity };
 // What the window follows: a Stokes wave, or a coarser run's nesting record
 // (sph/window_target.hpp, docs/WAVES.md "Nested windows").
-enum class WindowSource { Stokes, Record };
+enum class WindowSource { Stokes, Jonswap, Record };
 // The case-file words of the options (casefile/schema.cpp lists them from here).
-constexpr std::array<OptionWord<WindowSource>, 2> option_words(WindowSource) {
-  return {{{WindowSource::Stokes, "stokes"}, {WindowSource::Record, "record"}}};
+constexpr std::array<OptionWord<WindowSource>, 3> option_words(WindowSource) {
+  return {{{WindowSource::Stokes, "stokes"},
+           {WindowSource::Jonswap, "jonswap"},
+           {WindowSource::Record, "record"}}};
 }
 constexpr std::array<OptionWord<WindowEnds>, 3> option_words(WindowEnds) {
   return {{{WindowEnds::Pistons, "pistons"},
@@ -181,6 +183,7 @@ struct WaveWindowSceneSpec {
   double record_start = 0.0;
   std::optional<double> piston_cutoff;  // [Hz] absent: 1.5 x the flux's peak frequency
   std::shared_ptr<const RecordedWindowTarget> record;
+  hydro::JonswapSpec jonswap;  // source = jonswap
   WindowWaveOrder order = WindowWaveOrder::Second;
   double height = 0.0;          // [m]
   double period = 0.0;          // [s]

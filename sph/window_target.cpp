@@ -291,4 +291,115 @@ double RecordedWindowTarget::u_amplitude(double x, double z) const {
   return most;
 }
 
+namespace {
+// Samples per period of the highest component when a JONSWAP target's travel and crest are
+// sought over one repeat of its sea.
+constexpr double kSamplesPerShortestPeriod = 20;
+// Columns sampled across [x0, x1] for a JONSWAP target's highest crest.
+constexpr int kCrestColumns = 16;
+}  // namespace
+
+JonswapWindowTarget::JonswapWindowTarget(hydro::JonswapSea sea) : sea_(std::move(sea)) {
+  for (std::size_t i = 0; i < sea_.size(); ++i)
+    omega_.push_back(2.0 * 3.14159265358979323846 * sea_.frequency(i));
+}
+
+double JonswapWindowTarget::theta(std::size_t i, double x, double t) const {
+  return sea_.wave_number(i) * (x - sea_.x_reference()) - omega_[i] * t - sea_.phase(i);
+}
+
+double JonswapWindowTarget::eta(double x, double t) const {
+  return sea_.eta(x, t);
+}
+
+double JonswapWindowTarget::u(double x, double z, double t) const {
+  const double h = sea_.depth();
+  double v = 0.0;
+  for (std::size_t i = 0; i < sea_.size(); ++i) {
+    const double k = sea_.wave_number(i);
+    v += sea_.amplitude(i) * omega_[i] * std::cosh(k * z) / std::sinh(k * h) *
+         std::cos(theta(i, x, t));
+  }
+  return v;
+}
+
+double JonswapWindowTarget::w(double x, double z, double t) const {
+  const double h = sea_.depth();
+  double v = 0.0;
+  for (std::size_t i = 0; i < sea_.size(); ++i) {
+    const double k = sea_.wave_number(i);
+    v += sea_.amplitude(i) * omega_[i] * std::sinh(k * z) / std::sinh(k * h) *
+         std::sin(theta(i, x, t));
+  }
+  return v;
+}
+
+double JonswapWindowTarget::pressure(double x, double z, double t, double rho0, double g) const {
+  const double h = sea_.depth(), zc = std::min(z, h);
+  double p = rho0 * g * (h - z);
+  for (std::size_t i = 0; i < sea_.size(); ++i) {
+    const double k = sea_.wave_number(i);
+    p += rho0 * g * sea_.amplitude(i) * std::cosh(k * zc) / std::cosh(k * h) *
+         std::cos(theta(i, x, t));
+  }
+  return std::max(0.0, p);
+}
+
+double JonswapWindowTarget::piston_flux(double x, double t) const {
+  double q = 0.0;
+  for (std::size_t i = 0; i < sea_.size(); ++i)
+    q += sea_.amplitude(i) * omega_[i] / sea_.wave_number(i) * std::cos(theta(i, x, t));
+  return q;
+}
+
+double JonswapWindowTarget::piston_volume(double x, double t) const {
+  double v = 0.0;
+  for (std::size_t i = 0; i < sea_.size(); ++i) {
+    v += sea_.amplitude(i) / sea_.wave_number(i) *
+         (std::sin(theta(i, x, 0.0)) - std::sin(theta(i, x, t)));
+  }
+  return v;
+}
+
+std::vector<double> JonswapWindowTarget::repeat_times() const {
+  const double repeat = 1.0 / sea_.df();
+  const double step = 1.0 / (kSamplesPerShortestPeriod * sea_.frequency(sea_.size() - 1));
+  std::vector<double> t;
+  for (double s = 0.0; s <= repeat; s += step)
+    t.push_back(s);
+  return t;
+}
+
+std::pair<double, double> JonswapWindowTarget::piston_travel(double x) const {
+  double lo = 0.0, hi = 0.0;
+  for (const double t : repeat_times()) {
+    const double v = piston_volume(x, t) / sea_.depth();
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  return {lo, hi};
+}
+
+double JonswapWindowTarget::highest_crest(double x0, double x1) const {
+  double crest = 0.0;
+  const std::vector<double> times = repeat_times();
+  for (int c = 0; c <= kCrestColumns; ++c) {
+    const double x = x0 + (x1 - x0) * c / kCrestColumns;
+    for (const double t : times)
+      crest = std::max(crest, sea_.eta(x, t));
+  }
+  return crest;
+}
+
+double JonswapWindowTarget::u_amplitude(double /*x*/, double z) const {
+  const double h = sea_.depth();
+  double sum = 0.0;
+  for (std::size_t i = 0; i < sea_.size(); ++i) {
+    const double k = sea_.wave_number(i);
+    const double ui = sea_.amplitude(i) * omega_[i] * std::cosh(k * z) / std::sinh(k * h);
+    sum += ui * ui;
+  }
+  return std::sqrt(2.0 * sum);
+}
+
 }  // namespace kelp::sph

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/window_record.hpp"
+#include "hydro/wavemaker.hpp"
 
 namespace kelp::hydro {
 class StokesWave;
@@ -39,6 +40,36 @@ class WindowTarget {
   virtual double u_amplitude(double x, double z) const = 0;
   // The Stokes wave behind the target; nullptr for a recorded target.
   virtual const hydro::StokesWave* stokes_wave() const { return nullptr; }
+};
+
+// A JONSWAP sea (hydro::JonswapSea, its components a_i cos theta_i, theta_i = k_i (x - x0) -
+// omega_i t - phi_i) to first order: the sum of the components' linear fields, and pistons that
+// follow the sum of their linear fluxes (a_i omega_i / k_i) cos theta_i. The time span of the
+// travel and the crest is one repeat of the sea, 1/df.
+class JonswapWindowTarget : public WindowTarget {
+ public:
+  explicit JonswapWindowTarget(hydro::JonswapSea sea);
+
+  double depth() const override { return sea_.depth(); }
+  double eta(double x, double t) const override;
+  double u(double x, double z, double t) const override;
+  double w(double x, double z, double t) const override;
+  double pressure(double x, double z, double t, double rho0, double g) const override;
+  double piston_flux(double x, double t) const override;
+  double piston_volume(double x, double t) const override;
+  std::pair<double, double> piston_travel(double x) const override;
+  double highest_crest(double x0, double x1) const override;
+  // sqrt(2 sum u_i^2): the significant amplitude of u at height z.
+  double u_amplitude(double x, double z) const override;
+  const hydro::JonswapSea& sea() const { return sea_; }
+
+ private:
+  double theta(std::size_t i, double x, double t) const;
+  // Times sampled over one repeat of the sea (the travel and the crest).
+  std::vector<double> repeat_times() const;
+
+  hydro::JonswapSea sea_;
+  std::vector<double> omega_;  // [rad/s]
 };
 
 using kelp::WindowRecordSamples;

@@ -314,9 +314,10 @@ WindowReport analyse_window_run(const casefile::CaseSpec& spec, const std::strin
   const sph::WaveWindowSceneSpec& w = *f.wave_window;
   if (w.source != sph::WindowSource::Stokes) {
     throw casefile::CaseError(spec.file + ":" + std::to_string(w.line) +
-                              ": <wave_window source=\"record\">: kelp waves compares a window's "
-                              "gauges with its Stokes wave, and this window follows a nesting "
-                              "record; compare its gauges with the recording run's");
+                              ": <wave_window source=\"" + word_of(w.source) +
+                              "\">: kelp waves compares a window's gauges with its Stokes wave, "
+                              "and this window follows another target (a JONSWAP sea, or a "
+                              "nesting record: compare with the recording run's gauges)");
   }
   if (options.waves < 1)
     throw std::invalid_argument("kelp waves: --waves must be >= 1");

@@ -431,5 +431,69 @@ TEST(NestedWindow, MissingRecordIsRefused) {
   }
 }
 
+// xmlcases/jonswap_window2d.xml for `seconds`: the centre gauge's elevation against the
+// target sea's (hydro::JonswapSea of the case, x0 = 0) after the first peak period: Hm0 = 4
+// sigma of each, their correlation and the rms difference relative to sigma.
+struct SeaComparison {
+  app::RunSummary run;
+  double hm0 = 0, hm0_target = 0, correlation = 0, rms_difference = 0;
+};
+
+SeaComparison run_jonswap_window(const std::string& tag, double seconds) {
+  SeaComparison c;
+  const std::string dir = kelp::test::temp_path("kelp_test_jonswap_window" + tag).string();
+  std::filesystem::remove_all(dir);
+  const casefile::CaseSpec spec = casefile::parse_case_file(
+      std::string(KELP_SOURCE_DIR) + "/xmlcases/jonswap_window2d.xml",
+      {"run.end_time=" + std::to_string(seconds)});
+  app::RunOptions options;
+  options.output_dir = dir;
+  c.run = app::run_fluid_case(spec, options);
+  if (c.run.status != app::RunStatus::Completed)
+    return c;
+  const hydro::JonswapSea sea(spec.fluid->wave_window->jonswap, kDepth, kG, 0.0);
+  std::vector<double> t, eta;
+  read_columns(dir + "/gauge_eta_centre.csv", 1, t, eta);
+  std::vector<double> a, b;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < sea.spec().tp)
+      continue;
+    a.push_back(eta[i] - kDepth);
+    b.push_back(sea.eta(0.0, t[i]));
+  }
+  const auto mean = [](const std::vector<double>& v) {
+    double m = 0;
+    for (double x : v)
+      m += x;
+    return m / static_cast<double>(v.size());
+  };
+  const double ma = mean(a), mb = mean(b);
+  double saa = 0, sbb = 0, sab = 0, sdd = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    saa += (a[i] - ma) * (a[i] - ma);
+    sbb += (b[i] - mb) * (b[i] - mb);
+    sab += (a[i] - ma) * (b[i] - mb);
+    const double d = (a[i] - ma) - (b[i] - mb);
+    sdd += d * d;
+  }
+  const double n = static_cast<double>(a.size());
+  c.hm0 = 4 * std::sqrt(saa / n);
+  c.hm0_target = 4 * std::sqrt(sbb / n);
+  c.correlation = sab / std::sqrt(saa * sbb);
+  c.rms_difference = std::sqrt(sdd / sbb);
+  std::printf("jonswap window %g s: Hm0 %.5f m, target %.5f m, correlation %.4f, rms difference "
+              "%.4f of the target's\n",
+              seconds, c.hm0, c.hm0_target, c.correlation, c.rms_difference);
+  return c;
+}
+
+// 10 s (7 peak periods) at the centre: PLACEHOLDER.
+TEST(WaveWindow, JonswapWindowCarriesItsSea) {
+  const SeaComparison c = run_jonswap_window("_short", 10.0);
+  ASSERT_EQ(c.run.status, app::RunStatus::Completed) << c.run.diagnosis;
+  EXPECT_NEAR(c.hm0 / c.hm0_target, 1.0, 0.10);
+  EXPECT_GT(c.correlation, 0.9);
+}
+
 }  // namespace
 }  // namespace kelp::sph
