@@ -300,8 +300,12 @@ constexpr int kCrestColumns = 16;
 }  // namespace
 
 JonswapWindowTarget::JonswapWindowTarget(hydro::JonswapSea sea) : sea_(std::move(sea)) {
-  for (std::size_t i = 0; i < sea_.size(); ++i)
+  const double cutoff = kCutoffOverPeak / sea_.spec().tp;
+  for (std::size_t i = 0; i < sea_.size(); ++i) {
     omega_.push_back(2.0 * 3.14159265358979323846 * sea_.frequency(i));
+    if (sea_.frequency(i) <= cutoff)
+      piston_components_ = i + 1;  // the frequencies increase
+  }
 }
 
 double JonswapWindowTarget::theta(std::size_t i, double x, double t) const {
@@ -347,14 +351,14 @@ double JonswapWindowTarget::pressure(double x, double z, double t, double rho0, 
 
 double JonswapWindowTarget::piston_flux(double x, double t) const {
   double q = 0.0;
-  for (std::size_t i = 0; i < sea_.size(); ++i)
+  for (std::size_t i = 0; i < piston_components_; ++i)
     q += sea_.amplitude(i) * omega_[i] / sea_.wave_number(i) * std::cos(theta(i, x, t));
   return q;
 }
 
 double JonswapWindowTarget::piston_volume(double x, double t) const {
   double v = 0.0;
-  for (std::size_t i = 0; i < sea_.size(); ++i) {
+  for (std::size_t i = 0; i < piston_components_; ++i) {
     v += sea_.amplitude(i) / sea_.wave_number(i) *
          (std::sin(theta(i, x, 0.0)) - std::sin(theta(i, x, t)));
   }

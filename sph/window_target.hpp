@@ -44,8 +44,10 @@ class WindowTarget {
 
 // A JONSWAP sea (hydro::JonswapSea, its components a_i cos theta_i, theta_i = k_i (x - x0) -
 // omega_i t - phi_i) to first order: the sum of the components' linear fields, and pistons that
-// follow the sum of their linear fluxes (a_i omega_i / k_i) cos theta_i. The time span of the
-// travel and the crest is one repeat of the sea, 1/df.
+// follow the linear fluxes (a_i omega_i / k_i) cos theta_i of the components up to 1.5 fp (the
+// shorter ones carry their flux near the surface, where a piston's uniform motion does not
+// match it; the zones impose them). The time span of the travel and the crest is one repeat
+// of the sea, 1/df.
 class JonswapWindowTarget : public WindowTarget {
  public:
   explicit JonswapWindowTarget(hydro::JonswapSea sea);
@@ -69,7 +71,8 @@ class JonswapWindowTarget : public WindowTarget {
   std::vector<double> repeat_times() const;
 
   hydro::JonswapSea sea_;
-  std::vector<double> omega_;  // [rad/s]
+  std::vector<double> omega_;         // [rad/s]
+  std::size_t piston_components_ = 0;  // the pistons follow components [0, this)
 };
 
 using kelp::WindowRecordSamples;
