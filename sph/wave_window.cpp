@@ -130,8 +130,9 @@ void RelaxationZones<D>::after_step(Real t_new, Real dt, ParticleSet<D>& p) {
     const Real f = 1 - std::exp(-spec_.rate * dt * w);
     const Real z = p.pos[i][D - 1] - spec_.bed;
     Vec<D> target = Vec<D>::Zero();
-    target[0] = static_cast<Real>(target_->u(x, z, t_new));
-    target[D - 1] = static_cast<Real>(target_->w(x, z, t_new));
+    const auto [u, w_target] = target_->velocity(x, z, t_new);
+    target[0] = static_cast<Real>(u);
+    target[D - 1] = static_cast<Real>(w_target);
     p.vel[i] += f * (target - p.vel[i]);
     if (spec_.density) {
       const Real rho =

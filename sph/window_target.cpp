@@ -297,12 +297,17 @@ namespace {
 constexpr double kSamplesPerShortestPeriod = 20;
 // Columns sampled across [x0, x1] for a JONSWAP target's highest crest.
 constexpr int kCrestColumns = 16;
+// The least water column h + eta that Wheeler stretching divides by, as a fraction of h (a
+// trough deeper than the depth lies outside linear theory).
+constexpr double kMinStretchedColumn = 0.1;
 }  // namespace
 
 JonswapWindowTarget::JonswapWindowTarget(hydro::JonswapSea sea) : sea_(std::move(sea)) {
   const double cutoff = kCutoffOverPeak / sea_.spec().tp;
   for (std::size_t i = 0; i < sea_.size(); ++i) {
     omega_.push_back(2.0 * 3.14159265358979323846 * sea_.frequency(i));
+    u_scale_.push_back(sea_.amplitude(i) * omega_.back() /
+                       std::sinh(sea_.wave_number(i) * sea_.depth()));
     if (sea_.frequency(i) <= cutoff)
       piston_components_ = i + 1;  // the frequencies increase
   }
@@ -316,34 +321,70 @@ double JonswapWindowTarget::eta(double x, double t) const {
   return sea_.eta(x, t);
 }
 
-double JonswapWindowTarget::u(double x, double z, double t) const {
+// Wheeler stretching: the height z over the bed at which a component's linear profile is
+// evaluated, z h / (h + eta), so that the instantaneous surface maps to the still level (the
+// linear profiles grow like exp(k z) above it: a component of k = 18 1/m, 3 fp here, would be
+// 3.6 times too fast in a 0.07 m crest). Above the surface, the surface's value.
+double JonswapWindowTarget::stretched(double x, double z, double t) const {
   const double h = sea_.depth();
+  const double column = std::max(h + sea_.eta(x, t), kMinStretchedColumn * h);
+  return std::clamp(z * h / column, 0.0, h);
+}
+
+double JonswapWindowTarget::u(double x, double z, double t) const {
+  const double h = sea_.depth(), zs = stretched(x, z, t);
   double v = 0.0;
   for (std::size_t i = 0; i < sea_.size(); ++i) {
     const double k = sea_.wave_number(i);
-    v += sea_.amplitude(i) * omega_[i] * std::cosh(k * z) / std::sinh(k * h) *
+    v += sea_.amplitude(i) * omega_[i] * std::cosh(k * zs) / std::sinh(k * h) *
          std::cos(theta(i, x, t));
   }
   return v;
 }
 
 double JonswapWindowTarget::w(double x, double z, double t) const {
-  const double h = sea_.depth();
+  const double h = sea_.depth(), zs = stretched(x, z, t);
   double v = 0.0;
   for (std::size_t i = 0; i < sea_.size(); ++i) {
     const double k = sea_.wave_number(i);
-    v += sea_.amplitude(i) * omega_[i] * std::sinh(k * z) / std::sinh(k * h) *
+    v += sea_.amplitude(i) * omega_[i] * std::sinh(k * zs) / std::sinh(k * h) *
          std::sin(theta(i, x, t));
   }
   return v;
 }
 
+std::pair<double, double> JonswapWindowTarget::velocity(double x, double z, double t) const {
+  const std::size_t n = sea_.size();
+  thread_local std::vector<double> cos_theta, sin_theta;  // per component (OpenMP callers)
+  cos_theta.resize(n);
+  sin_theta.resize(n);
+  double eta = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double th = theta(i, x, t);
+    cos_theta[i] = std::cos(th);
+    sin_theta[i] = std::sin(th);
+    eta += sea_.amplitude(i) * cos_theta[i];
+  }
+  const double h = sea_.depth();
+  const double column = std::max(h + eta, kMinStretchedColumn * h);
+  const double zs = std::clamp(z * h / column, 0.0, h);
+  double u = 0.0, w = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = std::exp(sea_.wave_number(i) * zs), inv = 1.0 / e;
+    u += u_scale_[i] * 0.5 * (e + inv) * cos_theta[i];
+    w += u_scale_[i] * 0.5 * (e - inv) * sin_theta[i];
+  }
+  return {u, w};
+}
+
+// Hydrostatic below the local surface plus the components' dynamic pressure at the stretched
+// height.
 double JonswapWindowTarget::pressure(double x, double z, double t, double rho0, double g) const {
-  const double h = sea_.depth(), zc = std::min(z, h);
+  const double h = sea_.depth(), zs = stretched(x, z, t);
   double p = rho0 * g * (h - z);
   for (std::size_t i = 0; i < sea_.size(); ++i) {
     const double k = sea_.wave_number(i);
-    p += rho0 * g * sea_.amplitude(i) * std::cosh(k * zc) / std::cosh(k * h) *
+    p += rho0 * g * sea_.amplitude(i) * std::cosh(k * zs) / std::cosh(k * h) *
          std::cos(theta(i, x, t));
   }
   return std::max(0.0, p);

@@ -26,6 +26,10 @@ class WindowTarget {
   virtual double eta(double x, double t) const = 0;          // elevation above h [m]
   virtual double u(double x, double z, double t) const = 0;  // [m/s]
   virtual double w(double x, double z, double t) const = 0;  // [m/s]
+  // (u, w) at once [m/s] (the relaxation zones' call: a target may share work between them).
+  virtual std::pair<double, double> velocity(double x, double z, double t) const {
+    return {u(x, z, t), w(x, z, t)};
+  }
   // Pressure [Pa] for the fluid's initial density and relax="velocity_density", never below 0.
   virtual double pressure(double x, double z, double t, double rho0, double g) const = 0;
   // The volume flux per unit width an end piston at x follows [m^2/s], and its time integral
@@ -43,8 +47,9 @@ class WindowTarget {
 };
 
 // A JONSWAP sea (hydro::JonswapSea, its components a_i cos theta_i, theta_i = k_i (x - x0) -
-// omega_i t - phi_i) to first order: the sum of the components' linear fields, and pistons that
-// follow the linear fluxes (a_i omega_i / k_i) cos theta_i of the components up to 1.5 fp (the
+// omega_i t - phi_i) to first order: the sum of the components' linear fields, evaluated at
+// Wheeler's stretched height z h / (h + eta) (Wheeler 1970, J. Petrol. Technol. 22), and pistons
+// that follow the linear fluxes (a_i omega_i / k_i) cos theta_i of the components up to 1.5 fp (the
 // shorter ones carry their flux near the surface, where a piston's uniform motion does not
 // match it; the zones impose them). The time span of the travel and the crest is one repeat
 // of the sea, 1/df.
@@ -56,6 +61,9 @@ class JonswapWindowTarget : public WindowTarget {
   double eta(double x, double t) const override;
   double u(double x, double z, double t) const override;
   double w(double x, double z, double t) const override;
+  // One pass over the components: each phase's sine and cosine once, cosh and sinh from one
+  // exponential.
+  std::pair<double, double> velocity(double x, double z, double t) const override;
   double pressure(double x, double z, double t, double rho0, double g) const override;
   double piston_flux(double x, double t) const override;
   double piston_volume(double x, double t) const override;
@@ -67,11 +75,14 @@ class JonswapWindowTarget : public WindowTarget {
 
  private:
   double theta(std::size_t i, double x, double t) const;
+  // Wheeler's stretched height of z at (x, t) (window_target.cpp).
+  double stretched(double x, double z, double t) const;
   // Times sampled over one repeat of the sea (the travel and the crest).
   std::vector<double> repeat_times() const;
 
   hydro::JonswapSea sea_;
-  std::vector<double> omega_;         // [rad/s]
+  std::vector<double> omega_;          // [rad/s]
+  std::vector<double> u_scale_;        // a_i omega_i / sinh(k_i h) [1/s]
   std::size_t piston_components_ = 0;  // the pistons follow components [0, this)
 };
 

@@ -1,10 +1,12 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  A 2D wave window carrying an irregular sea (docs/WAVES.md, "Wave window", "Other targets"): a
+  A 2D wave window carrying an irregular sea (docs/WAVES.md, "A JONSWAP sea as the target"): a
   linear JONSWAP sea of the reference wave's Hs = 0.09 m and Tp = 1.40 s (gamma 3.3, 200
   components from 0.5 to 3 fp, seed 1) in h = 0.35 m, in a 1.8 m window at dp = 0.02 m between
-  two pistons that follow the sea's linear flux, relaxation zones 0.3 m at each end, started
-  from the sea's field at t = 0. Gauges at x = 0: elevation, and u at z = 0.175 m.
+  two pistons that follow the linear flux of the components up to 1.5 fp, relaxation zones
+  0.3 m at each end towards the components' linear velocities at Wheeler's stretched height,
+  started from the sea's field at t = 0. Gauges at x = 0: elevation, and u at z = 0.175 m.
+  The 30 s take ~6 min on one core, three quarters of it in the zones' 200-component sums.
 -->
 <kelp name="jonswap_window2d" description="2D wave window carrying a JONSWAP sea">
   <gravity acceleration="0 0 -9.81"/>

@@ -20,6 +20,7 @@
 #include "hydro/wave_theory.hpp"
 #include "sph/scene.hpp"
 #include "sph/wave_window.hpp"
+#include "sph/window_target.hpp"
 #include "tests/common/temp_path.hpp"
 
 namespace kelp::sph {
@@ -203,6 +204,41 @@ TEST(WaveWindowUnits, ZoneRelaxesAtItsRate) {
                std::invalid_argument);
 }
 
+// The JONSWAP target's linear fields under Wheeler stretching, against the sum of the
+// components' linear theory computed here: at the bed the unstretched profile (z h/(h + eta)
+// = 0), at the instantaneous surface the still-level value a omega coth(kh) cos theta (for
+// u) and a omega sin theta (for w), and velocity() equal to (u(), w()).
+TEST(WaveWindowUnits, JonswapTargetStretchesTheLinearProfilesToTheSurface) {
+  hydro::JonswapSpec spec;  // Hs 0.09 m, Tp 1.4 s, 200 components 0.5-3 fp
+  const hydro::JonswapSea sea(spec, kDepth, kG, 0.0);
+  const JonswapWindowTarget target(sea);
+  for (const double t : {0.3, 2.1, 7.7}) {
+    for (const double x : {-0.6, 0.0, 0.45}) {
+      const double eta = sea.eta(x, t);
+      double u_bed = 0, u_surface = 0, w_surface = 0;
+      for (std::size_t i = 0; i < sea.size(); ++i) {
+        const double k = sea.wave_number(i), omega = 2 * kPi * sea.frequency(i);
+        const double theta = k * (x - sea.x_reference()) - omega * t - sea.phase(i);
+        u_bed += sea.amplitude(i) * omega / std::sinh(k * kDepth) * std::cos(theta);
+        u_surface += sea.amplitude(i) * omega / std::tanh(k * kDepth) * std::cos(theta);
+        w_surface += sea.amplitude(i) * omega * std::sin(theta);
+      }
+      const double scale = std::abs(u_surface) + 0.01;
+      EXPECT_NEAR(target.u(x, 0.0, t), u_bed, 1e-12 * scale);
+      EXPECT_NEAR(target.w(x, 0.0, t), 0.0, 1e-12 * scale);
+      EXPECT_NEAR(target.u(x, kDepth + eta, t), u_surface, 1e-10 * scale);
+      EXPECT_NEAR(target.w(x, kDepth + eta, t), w_surface, 1e-10 * scale);
+      // Above the surface: the surface's value (no exponential growth into the air).
+      EXPECT_NEAR(target.u(x, kDepth + eta + 0.05, t), u_surface, 1e-10 * scale);
+      for (const double z : {0.05, 0.175, 0.3}) {
+        const auto [u, w] = target.velocity(x, z, t);
+        EXPECT_NEAR(u, target.u(x, z, t), 1e-12 * scale);
+        EXPECT_NEAR(w, target.w(x, z, t), 1e-12 * scale);
+      }
+    }
+  }
+}
+
 // The scene at t = 0: the fluid fills the window under the target's surface (its volume the
 // integral of h + eta to within the lattice's half dp per column), each particle with the
 // target's velocity and the density of the hydrostatic-plus-linear-dynamic pressure.
@@ -361,10 +397,10 @@ NestedRun run_nested(const std::string& tag, double dp_coarse, int periods) {
   const std::string cases = std::string(KELP_SOURCE_DIR) + "/xmlcases/";
   app::RunOptions options;
   options.output_dir = dir + "/coarse";
-  n.coarse_run = app::run_fluid_case(
-      casefile::parse_case_file(cases + "nested_window2d_coarse.xml",
-                                {"fluid.dp=" + std::to_string(dp_coarse), end}),
-      options);
+  n.coarse_run =
+      app::run_fluid_case(casefile::parse_case_file(cases + "nested_window2d_coarse.xml",
+                                                    {"fluid.dp=" + std::to_string(dp_coarse), end}),
+                          options);
   if (n.coarse_run.status != app::RunStatus::Completed)
     return n;
   options.output_dir = dir + "/fine";
@@ -416,17 +452,16 @@ TEST(NestedWindowValidation, FineWindowAtDpDFollowsTheCoarseRecord) {
 
 // A record that is not there is a case error naming the element, the attribute and the file.
 TEST(NestedWindow, MissingRecordIsRefused) {
-  const casefile::CaseSpec spec = casefile::parse_case_file(
-      std::string(KELP_SOURCE_DIR) + "/xmlcases/nested_window2d_fine.xml",
-      {"fluid.wave_window.record=/nonexistent/fine.h5"});
+  const casefile::CaseSpec spec =
+      casefile::parse_case_file(std::string(KELP_SOURCE_DIR) + "/xmlcases/nested_window2d_fine.xml",
+                                {"fluid.wave_window.record=/nonexistent/fine.h5"});
   try {
     app::run_fluid_case(spec, {});
     ADD_FAILURE() << "no error";
   } catch (const casefile::CaseError& e) {
     EXPECT_NE(std::string(e.what()).find("<wave_window>: attribute 'record'"), std::string::npos)
         << e.what();
-    EXPECT_NE(std::string(e.what()).find("'/nonexistent/fine.h5': no such file"),
-              std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("'/nonexistent/fine.h5': no such file"), std::string::npos)
         << e.what();
   }
 }
@@ -443,9 +478,9 @@ SeaComparison run_jonswap_window(const std::string& tag, double seconds) {
   SeaComparison c;
   const std::string dir = kelp::test::temp_path("kelp_test_jonswap_window" + tag).string();
   std::filesystem::remove_all(dir);
-  const casefile::CaseSpec spec = casefile::parse_case_file(
-      std::string(KELP_SOURCE_DIR) + "/xmlcases/jonswap_window2d.xml",
-      {"run.end_time=" + std::to_string(seconds)});
+  const casefile::CaseSpec spec =
+      casefile::parse_case_file(std::string(KELP_SOURCE_DIR) + "/xmlcases/jonswap_window2d.xml",
+                                {"run.end_time=" + std::to_string(seconds)});
   app::RunOptions options;
   options.output_dir = dir;
   c.run = app::run_fluid_case(spec, options);
@@ -481,14 +516,19 @@ SeaComparison run_jonswap_window(const std::string& tag, double seconds) {
   c.hm0_target = 4 * std::sqrt(sbb / n);
   c.correlation = sab / std::sqrt(saa * sbb);
   c.rms_difference = std::sqrt(sdd / sbb);
-  std::printf("jonswap window %g s: Hm0 %.5f m, target %.5f m, correlation %.4f, rms difference "
-              "%.4f of the target's\n",
-              seconds, c.hm0, c.hm0_target, c.correlation, c.rms_difference);
+  std::printf(
+      "jonswap window %g s: Hm0 %.5f m, target %.5f m, correlation %.4f, rms difference "
+      "%.4f of the target's\n",
+      seconds, c.hm0, c.hm0_target, c.correlation, c.rms_difference);
   return c;
 }
 
-// 10 s (7 peak periods) at the centre: PLACEHOLDER.
-TEST(WaveWindow, JonswapWindowCarriesItsSea) {
+// The shipped case for 10 s (7 peak periods; ~1-2 min on one core): it runs past the jets
+// over the end piston that unstretched linear profiles drove at 1.95 s (all components in the
+// pistons) and 5.94 s (components up to 1.5 fp), and the centre's sea is the target's: Hm0
+// within 10 % (measured 0.93: the components above fp lose 6-15 % crossing 0.9 m at Hs/dp
+// 4.5, docs/WAVES.md) and correlated above 0.9 (measured 0.925).
+TEST(WaveWindowValidation, JonswapWindowCarriesItsSea) {
   const SeaComparison c = run_jonswap_window("_short", 10.0);
   ASSERT_EQ(c.run.status, app::RunStatus::Completed) << c.run.diagnosis;
   EXPECT_NEAR(c.hm0 / c.hm0_target, 1.0, 0.10);

@@ -38,6 +38,7 @@ SHORT_END = {
     "stem_in_waves": 0.002,
     "stem_in_waves_short": 0.004,
     "wave_window2d": 0.05,
+    "jonswap_window2d": 0.05,
     "wave_window3d": 0.004,
     "stem_in_waves_window": 0.004,
     "nested_window2d_coarse": 0.05,
