@@ -325,32 +325,18 @@ double JonswapWindowTarget::eta(double x, double t) const {
 // evaluated, z h / (h + eta), so that the instantaneous surface maps to the still level (the
 // linear profiles grow like exp(k z) above it: a component of k = 18 1/m, 3 fp here, would be
 // 3.6 times too fast in a 0.07 m crest). Above the surface, the surface's value.
-double JonswapWindowTarget::stretched(double x, double z, double t) const {
+double JonswapWindowTarget::stretched(double z, double eta) const {
   const double h = sea_.depth();
-  const double column = std::max(h + sea_.eta(x, t), kMinStretchedColumn * h);
+  const double column = std::max(h + eta, kMinStretchedColumn * h);
   return std::clamp(z * h / column, 0.0, h);
 }
 
 double JonswapWindowTarget::u(double x, double z, double t) const {
-  const double h = sea_.depth(), zs = stretched(x, z, t);
-  double v = 0.0;
-  for (std::size_t i = 0; i < sea_.size(); ++i) {
-    const double k = sea_.wave_number(i);
-    v += sea_.amplitude(i) * omega_[i] * std::cosh(k * zs) / std::sinh(k * h) *
-         std::cos(theta(i, x, t));
-  }
-  return v;
+  return velocity(x, z, t).first;
 }
 
 double JonswapWindowTarget::w(double x, double z, double t) const {
-  const double h = sea_.depth(), zs = stretched(x, z, t);
-  double v = 0.0;
-  for (std::size_t i = 0; i < sea_.size(); ++i) {
-    const double k = sea_.wave_number(i);
-    v += sea_.amplitude(i) * omega_[i] * std::sinh(k * zs) / std::sinh(k * h) *
-         std::sin(theta(i, x, t));
-  }
-  return v;
+  return velocity(x, z, t).second;
 }
 
 std::pair<double, double> JonswapWindowTarget::velocity(double x, double z, double t) const {
@@ -365,9 +351,7 @@ std::pair<double, double> JonswapWindowTarget::velocity(double x, double z, doub
     sin_theta[i] = std::sin(th);
     eta += sea_.amplitude(i) * cos_theta[i];
   }
-  const double h = sea_.depth();
-  const double column = std::max(h + eta, kMinStretchedColumn * h);
-  const double zs = std::clamp(z * h / column, 0.0, h);
+  const double zs = stretched(z, eta);
   double u = 0.0, w = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double e = std::exp(sea_.wave_number(i) * zs), inv = 1.0 / e;
@@ -380,7 +364,7 @@ std::pair<double, double> JonswapWindowTarget::velocity(double x, double z, doub
 // Hydrostatic below the local surface plus the components' dynamic pressure at the stretched
 // height.
 double JonswapWindowTarget::pressure(double x, double z, double t, double rho0, double g) const {
-  const double h = sea_.depth(), zs = stretched(x, z, t);
+  const double h = sea_.depth(), zs = stretched(z, sea_.eta(x, t));
   double p = rho0 * g * (h - z);
   for (std::size_t i = 0; i < sea_.size(); ++i) {
     const double k = sea_.wave_number(i);

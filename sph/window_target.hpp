@@ -75,8 +75,8 @@ class JonswapWindowTarget : public WindowTarget {
 
  private:
   double theta(std::size_t i, double x, double t) const;
-  // Wheeler's stretched height of z at (x, t) (window_target.cpp).
-  double stretched(double x, double z, double t) const;
+  // Wheeler's stretched height of z under the elevation eta (window_target.cpp).
+  double stretched(double z, double eta) const;
   // Times sampled over one repeat of the sea (the travel and the crest).
   std::vector<double> repeat_times() const;
 

@@ -186,10 +186,8 @@ TEST(SphInteraction, PairOncePassMatchesPerParticlePass) {
   }
 }
 
-// A 2D dam break (fast flow: the list is rebuilt every few steps): after every step, while the
-// simulation's list is still reusable for the current positions, it yields exactly the pairs
-// within 2h that a fresh cell search finds, and the same rates to round-off.
-TEST(SphInteraction, ReusedListHoldsEveryPairDuringADamBreak) {
+// A small 2D dam break: water 0.1 x 0.2 m at the left wall of a 0.5 m tank, dp 0.01 m.
+Simulation<2> small_dam_break() {
   FluidOptions<2> opt;
   opt.dp = 0.01;
   opt.h_swl = 0.2;
@@ -199,11 +197,18 @@ TEST(SphInteraction, ReusedListHoldsEveryPairDuringADamBreak) {
   Domain<2> dom;
   dom.lo = Vec<2>(-4 * opt.dp, -4 * opt.dp);
   dom.hi = Vec<2>(0.5 + 4 * opt.dp, 0.4);
-  Simulation<2> sim(std::move(p), opt, dom);
-  FluidOptions<2> exact_opt = opt;
+  return Simulation<2>(std::move(p), opt, dom);
+}
+
+// A 2D dam break (fast flow: the list is rebuilt every few steps): after every step, while the
+// simulation's list is still reusable for the current positions, it yields exactly the pairs
+// within 2h that a fresh cell search finds, and the same rates to round-off.
+TEST(SphInteraction, ReusedListHoldsEveryPairDuringADamBreak) {
+  Simulation<2> sim = small_dam_break();
+  FluidOptions<2> exact_opt = sim.model().opt;
   exact_opt.deterministic = true;
   const FluidModel<2> exact = make_fluid_model(exact_opt);
-  CellGrid<2> grid(dom, 2.0 * exact.h, 2);
+  CellGrid<2> grid(sim.domain(), 2.0 * exact.h, 2);
   int reused = 0;
   Real worst = 0;
   while (sim.time() < 0.15) {
@@ -233,16 +238,7 @@ TEST(SphInteraction, ReusedListHoldsEveryPairDuringADamBreak) {
 // non-negative, the list build's is positive exactly when the list was built, and the stages
 // sum to the steps' wall time less the loop's own overhead.
 TEST(SphInteraction, StageTimesAccountForTheSteps) {
-  FluidOptions<2> opt;
-  opt.dp = 0.01;
-  opt.h_swl = 0.2;
-  ParticleSet<2> p;
-  add_box<2>(p, ParticleKind::Fluid, {Vec<2>(0, 0), Vec<2>(0.1, 0.2)}, opt.dp, opt.rho0);
-  add_tank<2>(p, {Vec<2>(0, 0), Vec<2>(0.5, 0.25)}, opt.dp, opt.rho0, 3);
-  Domain<2> dom;
-  dom.lo = Vec<2>(-4 * opt.dp, -4 * opt.dp);
-  dom.hi = Vec<2>(0.5 + 4 * opt.dp, 0.4);
-  Simulation<2> sim(std::move(p), opt, dom);
+  Simulation<2> sim = small_dam_break();
   const auto t0 = std::chrono::steady_clock::now();
   while (sim.time() < 0.1)
     sim.step();
