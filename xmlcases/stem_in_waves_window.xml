@@ -15,8 +15,8 @@
      dp = D/2: set fluid.dp=0.005  set stem.coupling.envelope=0.01
      dp = D/4: set fluid.dp=0.0025 set stem.coupling.envelope=0.01 set stem.segments=20
   The added mass's filter time is 0.1 s: at 0.05 s the stem's lateral sway grows until its
-  segment modes make the run crawl at t = 2.18 s; at 0.1 s it levels off and the run passed
-  2.8 s (docs/WAVES.md; the full 7 s not yet run).
+  segment modes make the run crawl at t = 2.18 s; at 0.1 s it grows more slowly and the run
+  reaches t = 4.42 s (three whole periods) before the crawl guard stops it (docs/WAVES.md).
   Gauges (interval 0.01 s) at the stem's x and y = 0.01 m, near the midpoint y = 0 between the
   stem and its periodic image: elevation, and u at z = 0.175 m.
 -->
