@@ -102,6 +102,16 @@ class CliTest(unittest.TestCase):
                 "--spread", "minmax", "--out", out)
         self.assertPng(out / "phase_x_m.png")
 
+    def test_cycles(self):
+        out = self.root / "o_cycles"
+        r = self.ok("cycles", self.run_dir / "stem_tip.csv", "--column", "x_m", "--column",
+                    "z_m", "--period", 1.0, "--out", out)
+        self.assertIn("x_m:", r.stdout)
+        self.assertIn("| cycle | t [s] | max | min | range | mean | rms |", r.stdout)
+        rows = (out / "cycles.csv").read_text().splitlines()
+        self.assertEqual(rows[0], "column,cycle,start_s,end_s,max,min,range,mean,rms")
+        self.assertGreater(len(rows), 2)
+
     def test_compare(self):
         out = self.root / "o_compare"
         r = self.ok("compare", self.run_dir, self.ref, "--column", "tip_dx_m",

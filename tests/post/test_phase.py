@@ -56,6 +56,22 @@ class PhaseTest(unittest.TestCase):
         np.testing.assert_allclose(np.diff(b), PERIOD, atol=0.12)
         self.assertAlmostEqual(np.mean(np.diff(b)), PERIOD, delta=0.005)
 
+    def test_cycle_statistics_of_a_known_cycle(self):
+        # y = 0.3 + sin + 0.4 cos(2.) sampled finely: per cycle the extremes of cycle(),
+        # its mean 0.3 and its rms sqrt(0.3^2 + 1/2 + 0.4^2/2), independent of the noise-free
+        # cycle's start.
+        t = np.arange(0, 10 * PERIOD + 1e-9, 0.001)
+        y = cycle(t / PERIOD)
+        b = phase.boundaries_from_period(t, PERIOD)
+        c = phase.cycle_statistics(t, y, b)
+        self.assertEqual(c.start.size, 10)
+        fine = cycle(np.linspace(0, 1, 200001))
+        np.testing.assert_allclose(c.max, fine.max(), atol=1e-5)
+        np.testing.assert_allclose(c.min, fine.min(), atol=1e-5)
+        np.testing.assert_allclose(c.range, fine.max() - fine.min(), atol=2e-5)
+        np.testing.assert_allclose(c.mean, 0.3, atol=1e-6)
+        np.testing.assert_allclose(c.rms, math.sqrt(0.09 + 0.5 + 0.08), atol=1e-6)
+
     def test_no_cycle(self):
         t = np.linspace(0, 1, 50)
         with self.assertRaises(PostError):

@@ -263,6 +263,33 @@ def cmd_phase(a):
     _report(plotting.save(fig, out, f"phase_{_safe(a.column)}", a.pdf))
 
 
+# -------------------------------------------------------------------- cycles
+def cmd_cycles(a):
+    src = Source(a.source, a.stem)
+    rows = []
+    for col in a.column:
+        t, y = src.series(col)
+        b = phase.boundaries_from_period(t, a.period, a.t0)
+        c = phase.cycle_statistics(t, y, b)
+        for k in range(c.start.size):
+            rows.append([col, k + 1, c.start[k], c.end[k], c.max[k], c.min[k], c.range[k],
+                         c.mean[k], c.rms[k]])
+        print(f"{col}: {c.start.size} cycles of {a.period:g} s from {b[0]:g} s")
+        print("| cycle | t [s] | max | min | range | mean | rms |")
+        print("|---|---|---|---|---|---|---|")
+        for k in range(c.start.size):
+            print(f"| {k + 1} | {c.start[k]:.4g}–{c.end[k]:.4g} | {c.max[k]:.4g} | "
+                  f"{c.min[k]:.4g} | {c.range[k]:.4g} | {c.mean[k]:.4g} | {c.rms[k]:.4g} |")
+        if c.start.size > 1:
+            r = c.range
+            print(f"range: mean {r.mean():.4g}, spread (max - min) {r.max() - r.min():.4g} "
+                  f"= {100 * (r.max() - r.min()) / abs(r.mean()):.2g} % of the mean")
+    out = output_dir(a.out, src.directory)
+    write_csv(out / "cycles.csv",
+              ["column", "cycle", "start_s", "end_s", "max", "min", "range", "mean", "rms"], rows)
+    _report([out / "cycles.csv"])
+
+
 # ------------------------------------------------------------------- compare
 def cmd_compare(a):
     src = Source(a.source, a.stem)
@@ -492,6 +519,18 @@ def build_parser():
     s.add_argument("--spread", choices=("std", "minmax"), default="std",
                    help="band: ±1 standard deviation (default) or min-max")
     s.set_defaults(func=cmd_phase)
+
+    s = sub.add_parser("cycles", help="max, min, range, mean and rms per cycle of columns",
+                       description="Per cycle [t0 + kT, t0 + (k+1)T] of each --column: the "
+                       "extremes of its samples, their range and the time-averaged mean and "
+                       "rms; prints a table per column and writes cycles.csv.")
+    s.add_argument("source", metavar="FILE_OR_RUN", help="CSV file, results.h5 or run directory")
+    _common(s)
+    s.add_argument("--column", required=True, action="append", metavar="COL",
+                   help="column (repeat for several)")
+    s.add_argument("--period", required=True, type=_positive, metavar="T", help="cycle period [s]")
+    s.add_argument("--t0", type=float, help="first cycle's start [s] (default: the record's)")
+    s.set_defaults(func=cmd_cycles)
 
     s = sub.add_parser("compare", help="error metrics against a reference series",
                        description="RMSE, MAE and max/min/peak-to-peak of run and reference "

@@ -83,3 +83,37 @@ def phase_average(t, y, boundaries, bins=50):
     cycles = np.array([np.interp(b[k] + phi * (b[k + 1] - b[k]), t, y)
                        for k in range(b.size - 1)])
     return PhaseAverage(phi, cycles, b)
+
+
+@dataclass
+class CycleStatistics:
+    start: np.ndarray  # [s] each cycle's start
+    end: np.ndarray    # [s]
+    max: np.ndarray    # over the samples inside [start, end]
+    min: np.ndarray
+    mean: np.ndarray   # time average (trapezoids)
+    rms: np.ndarray    # root of the time average of the square
+
+    @property
+    def range(self):
+        return self.max - self.min
+
+
+def cycle_statistics(t, y, boundaries):
+    """Per cycle [b_k, b_k+1]: extremes of the samples inside it and the time-averaged
+    mean and rms (trapezoids over those samples)."""
+    t, y = check_series(t, y)
+    stats = {k: [] for k in ("start", "end", "max", "min", "mean", "rms")}
+    for a, b in zip(boundaries[:-1], boundaries[1:]):
+        m = (t >= a - 1e-12) & (t <= b + 1e-12)
+        if m.sum() < 2:
+            raise PostError(f"cycle [{a:g}, {b:g}] s holds fewer than two samples")
+        tc, yc = t[m], y[m]
+        span = tc[-1] - tc[0]
+        stats["start"].append(a)
+        stats["end"].append(b)
+        stats["max"].append(yc.max())
+        stats["min"].append(yc.min())
+        stats["mean"].append(np.trapz(yc, tc) / span)
+        stats["rms"].append(np.sqrt(np.trapz(yc * yc, tc) / span))
+    return CycleStatistics(**{k: np.asarray(v) for k, v in stats.items()})
