@@ -160,8 +160,12 @@ void Simulation<D>::symplectic_step(Real dt) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p_.size());
   const Real half = 0.5 * dt;
   std::optional<ScopedStage> timed(std::in_place, times_, Stage::Integrate);
-  const std::vector<Vec<D>> x0 = p_.pos, v0 = p_.vel;
-  const std::vector<Real> r0 = p_.rho;
+  step_start_pos_ = p_.pos;  // copies into kept storage: no allocation per step
+  step_start_vel_ = p_.vel;
+  step_start_rho_ = p_.rho;
+  const std::vector<Vec<D>>& x0 = step_start_pos_;
+  const std::vector<Vec<D>>& v0 = step_start_vel_;
+  const std::vector<Real>& r0 = step_start_rho_;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (!keeps_mdbc_density(static_cast<std::size_t>(i)))

@@ -144,6 +144,9 @@ class Simulation {
   // Verlet: velocity and density at the previous step (slots follow p_).
   std::vector<Vec<D>> vel_prev_;
   std::vector<Real> rho_prev_;
+  // Symplectic: position, velocity and density at the start of the step (scratch).
+  std::vector<Vec<D>> step_start_pos_, step_start_vel_;
+  std::vector<Real> step_start_rho_;
   int verlet_count_ = 0;
   Real time_ = 0;
   long steps_ = 0;
