@@ -526,8 +526,8 @@ SeaComparison run_jonswap_window(const std::string& tag, double seconds) {
 // The shipped case for 10 s (7 peak periods; ~1-2 min on one core): it runs past the jets
 // over the end piston that unstretched linear profiles drove at 1.95 s (all components in the
 // pistons) and 5.94 s (components up to 1.5 fp), and the centre's sea is the target's: Hm0
-// within 10 % (measured 0.93: the components above fp lose 6-15 % crossing 0.9 m at Hs/dp
-// 4.5, docs/WAVES.md) and correlated above 0.9 (measured 0.925).
+// within 10 % (measured 0.936: the components above fp lose 6-15 % crossing 0.9 m at Hs/dp
+// 4.5, docs/WAVES.md) and correlated above 0.9 (measured 0.929).
 TEST(WaveWindowValidation, JonswapWindowCarriesItsSea) {
   const SeaComparison c = run_jonswap_window("_short", 10.0);
   ASSERT_EQ(c.run.status, app::RunStatus::Completed) << c.run.diagnosis;
