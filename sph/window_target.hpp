@@ -1,7 +1,8 @@
 // What a wave window follows (docs/WAVES.md, "Wave window"; "Nested windows"): the target flow
 // its fluid starts from, its relaxation zones pull towards and its end pistons' volume flux
-// follows. Two targets: a Stokes wave (WindowWave, sph/wave_window.hpp) and a recorded field
-// (RecordedWindowTarget, below): the free surface and the velocity on an x-z grid sampled by
+// follows. Three targets: a Stokes wave (WindowWave, sph/wave_window.hpp), a linear JONSWAP sea
+// (JonswapWindowTarget, below) and a recorded field (RecordedWindowTarget, below): the free
+// surface and the velocity on an x-z grid sampled by
 // a coarser run (its <nesting_record>, io/nesting_record.hpp), so that a fine window nests
 // one-way inside a coarse flume or window. Coordinates: x along the window (world), z up from
 // the bed; the target is uniform across the window (y).
