@@ -86,8 +86,8 @@ int stop_requested() {
   return g_stop_signal.load();
 }
 
-Progress::Progress(std::ostream* log, double end_time)
-    : log_(log), end_(end_time), start_(now_seconds()) {}
+Progress::Progress(std::ostream* log, double start_time, double end_time)
+    : log_(log), begin_(start_time), end_(end_time), start_(now_seconds()) {}
 
 double Progress::wall() const {
   return now_seconds() - start_;
@@ -97,7 +97,8 @@ void Progress::print(double t, const RunScene& scene) {
   const double w = wall();
   last_print_ = w;
   last_t_ = t;
-  const double eta = t > 0.0 ? w * (end_ - t) / t : 0.0;
+  const double done = t - begin_;  // simulated time covered by this process
+  const double eta = done > 0.0 ? w * (end_ - t) / done : 0.0;
   *log_ << std::fixed << std::setprecision(4) << "  t = " << t << " / " << end_ << " s"
         << std::defaultfloat << scene.progress_detail() << std::fixed << std::setprecision(1)
         << "   wall " << w << " s   ETA " << seconds_text(eta) << "\n"
@@ -126,7 +127,7 @@ RunSummary run_loop(RunScene& scene, double end_time, double interval, std::ostr
   if (checkpoints.resume != nullptr)
     loop = restore_loop_state(*checkpoints.resume);
   Checkpointer checkpointer(checkpoints, loop, scene.time());
-  Progress progress(log, end_time);
+  Progress progress(log, scene.time(), end_time);
   progress.set_checkpointer(&checkpointer);
   try {
     if (checkpoints.resume == nullptr) {

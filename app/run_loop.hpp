@@ -99,7 +99,9 @@ class RunScene;
 
 class Progress {
  public:
-  Progress(std::ostream* log, double end_time);
+  // start_time: the simulated time this process starts from (a resumed run's checkpoint
+  // time), so that the ETA extrapolates this process's own rate.
+  Progress(std::ostream* log, double start_time, double end_time);
   // After every solver step (and every output time), the scene's state complete: throws
   // RunInterrupted when a stop was requested, writes a checkpoint when one is due, prints
   // when due.
@@ -112,8 +114,9 @@ class Progress {
  private:
   void print(double t, const RunScene& scene);
   std::ostream* log_;
+  double begin_;  // [s] simulated time at construction
   double end_;
-  double start_;
+  double start_;  // [s] wall clock at construction
   double last_print_ = -1.0;
   double last_t_ = -1.0;
   Checkpointer* checkpoints_ = nullptr;
