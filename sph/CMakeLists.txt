@@ -16,6 +16,7 @@ add_library(kelp_sph
   mdbc.cpp
   sps.cpp
   field_sampler.cpp
+  refinement.cpp
   gauges.cpp
   scene.cpp
 )

@@ -102,6 +102,22 @@ Real FieldSampler<D>::pressure(const Vec<D>& x) const {
 }
 
 template <int D>
+typename FieldSampler<D>::Sample FieldSampler<D>::velocity_and_pressure(const Vec<D>& x) const {
+  Sample out{Vec<D>::Zero(), 0, 0};
+  for_each_near(x, [&](std::size_t j, const Vec<D>&, Real r) {
+    const Real vw = vol_[j] * kernel_.w(r);
+    out.fluid_fraction += vw;
+    out.velocity += vw * vel_[j];
+    out.pressure += vw * press_[j];
+  });
+  if (!(out.fluid_fraction > 0))
+    return {Vec<D>::Constant(kNaN), kNaN, 0};
+  out.velocity /= out.fluid_fraction;
+  out.pressure /= out.fluid_fraction;
+  return out;
+}
+
+template <int D>
 typename FieldSampler<D>::Matrix FieldSampler<D>::velocity_gradient(const Vec<D>& x) const {
   // Unknowns [a; h G^T] per velocity component, offsets scaled by 1/h so that the system is
   // dimensionless and its condition number means the same at every resolution.

@@ -56,6 +56,13 @@ class FieldSampler {
   Real fluid_fraction(const Vec<D>& x) const;
   Vec<D> velocity(const Vec<D>& x) const;
   Real pressure(const Vec<D>& x) const;
+  // velocity(x) and pressure(x) from one search, with S(x) (both NaN where S = 0).
+  struct Sample {
+    Vec<D> velocity;
+    Real pressure;
+    Real fluid_fraction;
+  };
+  Sample velocity_and_pressure(const Vec<D>& x) const;
   Matrix velocity_gradient(const Vec<D>& x) const;
   Eigen::Vector3d vorticity(const Vec<D>& x) const;
   Real elevation(const Vec<D>& x, SurfaceScan scan = SurfaceScan::FromBottom) const;

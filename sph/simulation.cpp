@@ -64,6 +64,40 @@ Real Simulation<D>::total_mass() const {
 }
 
 template <int D>
+std::int64_t Simulation<D>::insert_fluid(const ParticleSet<D>& add) {
+  std::int64_t next_id = 0;
+  for (std::int64_t id : p_.id)
+    next_id = std::max(next_id, id + 1);
+  for (const RemovedParticle<D>& q : removed_)
+    next_id = std::max(next_id, q.id + 1);
+  const std::int64_t first = next_id;
+  for (std::size_t k = 0; k < add.size(); ++k) {
+    p_.add(ParticleKind::Fluid, add.pos[k], add.vel[k], add.rho[k], add.mass[k]);
+    p_.id.back() = next_id++;
+    vel_prev_.push_back(add.vel[k]);
+    rho_prev_.push_back(add.rho[k]);
+  }
+  return first;
+}
+
+template <int D>
+std::size_t Simulation<D>::erase_fluid_if(const std::function<bool(std::size_t)>& drop) {
+  std::vector<std::size_t> keep;
+  keep.reserve(p_.size());
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (!is_fluid(p_.kind[i]) || !drop(i))
+      keep.push_back(i);
+  }
+  const std::size_t erased = p_.size() - keep.size();
+  if (erased > 0) {
+    p_.permute(keep);
+    apply_permutation(vel_prev_, keep);
+    apply_permutation(rho_prev_, keep);
+  }
+  return erased;
+}
+
+template <int D>
 void Simulation<D>::reorder() {
   // While the neighbour list stays valid its order is kept; reordered when it is rebuilt.
   if (neighbour_list_reusable(p_, model_, rates_))

@@ -101,6 +101,14 @@ class Simulation {
   // SPS state of the latest evaluation (turbulence = Sps; empty otherwise).
   const SpsFields<D>& sps() const { return sps_; }
   ParticleSet<D>& mutable_particles() { return p_; }  // tests / coupling: edit between steps
+  // Variable resolution (sph/refinement.hpp), between steps only: insert_fluid appends the
+  // fluid particles of `add` (ids continue after the largest id so far); erase_fluid_if
+  // removes the fluid slots for which drop(slot) is true, the others keeping their order. Every
+  // per-slot array follows; the neighbour list is rebuilt at the next step. A state changed so
+  // has other ids than its scene's: restore_state refuses its checkpoint. insert_fluid returns
+  // the first new id (the others follow it), erase_fluid_if the count erased.
+  std::int64_t insert_fluid(const ParticleSet<D>& add);
+  std::size_t erase_fluid_if(const std::function<bool(std::size_t)>& drop);
   const Domain<D>& domain() const { return grid_.domain(); }
   // EOS pressure of every slot.
   std::vector<Real> pressures() const;

@@ -12,6 +12,7 @@ add_executable(test_sph
   test_still_water3d.cpp
   test_sps.cpp
   test_vegetation_zone.cpp
+  test_refinement.cpp
 )
 target_link_libraries(test_sph PRIVATE GTest::gtest_main kelp_sph kelp_warnings)
 target_compile_definitions(test_sph PRIVATE KELP_SPH_TEST_DATA="${KELP_TEST_DATA}/sph")
@@ -28,7 +29,7 @@ gtest_discover_tests(test_sph_front PROPERTIES LABELS sph ENVIRONMENT OMP_NUM_TH
 
 # Validation runs (minutes, label "validation" only, excluded from the default suite): the
 # Lobovsky 2014 dam break and the dam-break surge-front convergence (test_lobovsky.cpp).
-add_executable(test_sph_validation test_lobovsky.cpp)
+add_executable(test_sph_validation test_lobovsky.cpp test_refinement_validation.cpp)
 target_link_libraries(test_sph_validation PRIVATE GTest::gtest_main kelp_sph kelp_warnings)
 target_compile_definitions(test_sph_validation PRIVATE KELP_SPH_TEST_DATA="${KELP_TEST_DATA}/sph")
 gtest_discover_tests(test_sph_validation PROPERTIES LABELS validation ENVIRONMENT OMP_NUM_THREADS=1

@@ -1,0 +1,391 @@
+// TwoLevelFluid: the two levels' coupling (definitions in sph/refinement.hpp).
+#include "sph/refinement.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+namespace kelp::sph {
+
+namespace {
+
+// The fraction of the Tait constant B below which a sampled pressure is clamped (a suction
+// under -B has no density).
+constexpr Real kMinPressureOverB = -0.5;
+
+// Fine particles are erased this far (in fine dp) beyond the band's outer edge, so that a
+// particle at rest on the edge is not erased by its jitter.
+constexpr Real kEraseBeyondPerDp = 0.5;
+
+// One level's field as the other level samples it: Shepard velocity and p - rho0 g.x over the
+// level's fluid particles that `keep` selects.
+template <int D>
+class LevelField {
+ public:
+  LevelField(const FluidModel<D>& model, const Domain<D>& domain)
+      : sampler_(model.kernel, model.opt.dp, domain), eos_(model.eos), g_(model.opt.gravity) {}
+
+  template <class Keep>
+  void bind(const ParticleSet<D>& p, Keep keep) {
+    std::vector<Vec<D>> pos, vel;
+    std::vector<Real> vol, dynamic;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!is_fluid(p.kind[i]) || !keep(p.pos[i]))
+        continue;
+      pos.push_back(p.pos[i]);
+      vel.push_back(p.vel[i]);
+      vol.push_back(p.mass[i] / p.rho[i]);
+      dynamic.push_back(eos_.pressure(p.rho[i]) - hydrostatic(p.pos[i]));
+    }
+    sampler_.bind(std::move(pos), std::move(vel), std::move(vol), std::move(dynamic));
+  }
+
+  struct Value {
+    Vec<D> vel;
+    Real rho;
+    bool valid;
+  };
+  Value at(const Vec<D>& x) const {
+    const auto s = sampler_.velocity_and_pressure(x);
+    if (!(s.fluid_fraction > 0))
+      return {Vec<D>::Zero(), eos_.rho0, false};
+    const Real p = std::max(s.pressure + hydrostatic(x), kMinPressureOverB * eos_.b);
+    return {s.velocity, eos_.density(p), true};
+  }
+
+ private:
+  // rho0 g.x: the hydrostatic pressure up to a constant.
+  Real hydrostatic(const Vec<D>& x) const { return eos_.rho0 * g_.dot(x); }
+
+  FieldSampler<D> sampler_;
+  TaitEos eos_;
+  Vec<D> g_;
+};
+
+template <int D>
+std::string describe(const Vec<D>& v) {
+  std::ostringstream s;
+  s.precision(6);
+  for (int k = 0; k < D; ++k)
+    s << (k ? " " : "") << v[k];
+  return s.str();
+}
+
+[[noreturn]] void refuse(const std::string& what) {
+  throw std::invalid_argument("TwoLevelFluid: " + what);
+}
+
+bool close(Real a, Real b) {
+  return std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b));
+}
+
+}  // namespace
+
+template <int D>
+class TwoLevelFluid<D>::Band : public StepModifier<D> {
+ public:
+  Band(const TwoLevelFluid<D>& owner, const FluidModel<D>& coarse, const Domain<D>& domain)
+      : owner_(owner), field_(coarse, domain) {}
+
+  // The coarse field the band follows until the next bind.
+  void bind(const ParticleSet<D>& coarse) {
+    const RefinementBox<D>& b = owner_.box();
+    const Real reach = b.band + 2.0 * field_reach_;
+    field_.bind(coarse, [&](const Vec<D>& x) {
+      for (int k = 0; k < D; ++k) {
+        if (b.interface[k] && (x[k] < b.lo[k] - reach || x[k] > b.hi[k] + reach))
+          return false;
+      }
+      return true;
+    });
+  }
+  void set_reach(Real support) { field_reach_ = support; }
+  const LevelField<D>& field() const { return field_; }
+
+  void before_step(Real /*t*/, const ParticleSet<D>& p) override {
+    start_pos_ = p.pos;
+    start_vel_ = p.vel;
+  }
+
+  // Band particles take the coarse velocity and density, and move with the velocity imposed at
+  // both ends of the step (trapezoidal): the fine pass's one-sided forces at the band's outer
+  // edge never displace them.
+  void after_step(Real /*t_new*/, Real dt, ParticleSet<D>& p) override {
+    const Domain<D>& dom = owner_.fine().domain();
+    const bool moved = start_pos_.size() == p.size();
+    const auto n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      if (!is_fluid(p.kind[i]) || !owner_.in_band(p.pos[i]))
+        continue;
+      const auto v = field_.at(p.pos[i]);
+      if (!v.valid)
+        continue;  // spray beyond the coarse fluid: it keeps its own state
+      p.vel[i] = v.vel;
+      p.rho[i] = v.rho;
+      if (!moved)
+        continue;
+      Vec<D> x = start_pos_[i] + 0.5 * dt * (start_vel_[i] + v.vel);
+      for (int k = 0; k < D; ++k) {
+        if (dom.periodic[k]) {
+          const Real len = dom.hi[k] - dom.lo[k];
+          x[k] -= len * std::floor((x[k] - dom.lo[k]) / len);
+        }
+      }
+      p.pos[i] = x;
+    }
+  }
+
+ private:
+  const TwoLevelFluid<D>& owner_;
+  LevelField<D> field_;
+  Real field_reach_ = 0;
+  std::vector<Vec<D>> start_pos_, start_vel_;  // every slot at the start of the fine step
+};
+
+template <int D>
+TwoLevelFluid<D>::TwoLevelFluid(Simulation<D> coarse, Simulation<D> fine,
+                                const RefinementBox<D>& box)
+    : coarse_(std::move(coarse)), fine_(std::move(fine)), box_(box) {
+  const FluidModel<D>& mc = coarse_.model();
+  const FluidModel<D>& mf = fine_.model();
+  if (!close(mc.eos.rho0, mf.eos.rho0) || !close(mc.eos.c0, mf.eos.c0) ||
+      !close(mc.eos.gamma, mf.eos.gamma))
+    refuse("the levels' equations of state differ (rho0, c0, gamma); both levels need the same");
+  if (!(mc.opt.gravity - mf.opt.gravity).isZero(1e-12) || mc.opt.scheme != mf.opt.scheme)
+    refuse("the levels' gravity or time scheme differ; both levels need the same");
+  if (!(mf.opt.dp < mc.opt.dp)) {
+    std::ostringstream s;
+    s << "dp fine = " << mf.opt.dp << " m, dp coarse = " << mc.opt.dp
+      << " m; allowed: dp fine < dp coarse";
+    refuse(s.str());
+  }
+  bool any = false;
+  for (int k = 0; k < D; ++k) {
+    if (!(box_.lo[k] < box_.hi[k]))
+      refuse("box lo " + describe<D>(box_.lo) + " is not below hi " + describe<D>(box_.hi));
+    any = any || box_.interface[k];
+  }
+  if (!any)
+    refuse("the box has no interface axis");
+  const Real support_f = 2.0 * mf.h, support_c = 2.0 * mc.h;
+  if (box_.band < support_f * (1 - 1e-9)) {
+    std::ostringstream s;
+    s << "band = " << box_.band << " m; allowed: >= the fine support 2 h = " << support_f << " m";
+    refuse(s.str());
+  }
+  if (box_.coarse_margin < support_c * (1 - 1e-9)) {
+    std::ostringstream s;
+    s << "coarse_margin = " << box_.coarse_margin
+      << " m; allowed: >= the coarse support 2 h = " << support_c << " m";
+    refuse(s.str());
+  }
+  for (int k = 0; k < D; ++k) {
+    if (!box_.interface[k])
+      continue;
+    if (box_.hi[k] - box_.lo[k] <= 2.0 * box_.coarse_margin) {
+      std::ostringstream s;
+      s << "the box is " << box_.hi[k] - box_.lo[k] << " m along axis " << k
+        << "; allowed: wider than twice coarse_margin (" << 2.0 * box_.coarse_margin << " m)";
+      refuse(s.str());
+    }
+    const Domain<D>& df = fine_.domain();
+    if (!df.periodic[k] && (df.lo[k] > box_.lo[k] - box_.band - support_f ||
+                            df.hi[k] < box_.hi[k] + box_.band + support_f)) {
+      std::ostringstream s;
+      s << "the fine domain [" << df.lo[k] << ", " << df.hi[k] << "] along axis " << k
+        << " must hold the box and its band with 2 h to spare: [" << box_.lo[k] - box_.band << ", "
+        << box_.hi[k] + box_.band << "]";
+      refuse(s.str());
+    }
+  }
+  band_ = std::make_shared<Band>(*this, mc, coarse_.domain());
+  band_->set_reach(support_c);
+  fine_.add_modifier(band_);
+  band_->bind(coarse_.particles());
+  band_->after_step(fine_.time(), 0, fine_.mutable_particles());  // no step yet: values only
+  impose_fine_on_coarse();
+  record_regions();
+}
+
+template <int D>
+bool TwoLevelFluid<D>::in_box(const Vec<D>& x) const {
+  for (int k = 0; k < D; ++k) {
+    if (box_.interface[k] && (x[k] < box_.lo[k] || x[k] > box_.hi[k]))
+      return false;
+  }
+  return true;
+}
+
+template <int D>
+bool TwoLevelFluid<D>::in_fine_extent(const Vec<D>& x) const {
+  for (int k = 0; k < D; ++k) {
+    if (box_.interface[k] && (x[k] < box_.lo[k] - box_.band || x[k] > box_.hi[k] + box_.band))
+      return false;
+  }
+  return true;
+}
+
+template <int D>
+bool TwoLevelFluid<D>::coarse_is_passive(const Vec<D>& x) const {
+  const Real m = box_.coarse_margin;
+  for (int k = 0; k < D; ++k) {
+    if (box_.interface[k] && (x[k] < box_.lo[k] + m || x[k] > box_.hi[k] - m))
+      return false;
+  }
+  return true;
+}
+
+template <int D>
+void TwoLevelFluid<D>::step(Real dt_cap) {
+  coarse_.step(dt_cap);
+  const auto t0 = std::chrono::steady_clock::now();
+  band_->bind(coarse_.particles());
+  counts_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  fine_.advance_to(coarse_.time());
+  exchange();
+}
+
+template <int D>
+void TwoLevelFluid<D>::advance_to(Real t_end) {
+  while (t_end - time() > 1e-12 * std::max(Real(1), t_end)) {
+    const Real left = t_end - time();
+    const Real dt = coarse_.last_dt().dt;
+    // As Simulation::advance_to: no last sliver step.
+    step(dt > 0 && left < 1.5 * dt && left > dt ? 0.5 * left : left);
+  }
+}
+
+template <int D>
+typename TwoLevelFluid<D>::Region TwoLevelFluid<D>::region_of(const Vec<D>& x) const {
+  if (in_box(x))
+    return Region::Active;
+  const Real out = box_.band + kEraseBeyondPerDp * fine_.model().opt.dp;
+  for (int k = 0; k < D; ++k) {
+    if (box_.interface[k] && (x[k] < box_.lo[k] - out || x[k] > box_.hi[k] + out))
+      return Region::Gone;
+  }
+  return Region::Band;
+}
+
+template <int D>
+void TwoLevelFluid<D>::record_regions() {
+  const ParticleSet<D>& pf = fine_.particles();
+  for (std::size_t i = 0; i < pf.size(); ++i) {
+    if (!is_fluid(pf.kind[i]))
+      continue;
+    const auto id = static_cast<std::size_t>(pf.id[i]);
+    if (id >= region_.size())
+      region_.resize(id + 1, Region::Gone);
+    region_[id] = region_of(pf.pos[i]);
+  }
+}
+
+template <int D>
+void TwoLevelFluid<D>::exchange() {
+  const auto t0 = std::chrono::steady_clock::now();
+  ++counts_.exchanges;
+  const ParticleSet<D>& pf = fine_.particles();
+  std::vector<char> erase(pf.size(), 0);
+  // Slots of the band particles by id, for the twins of particles that went back out.
+  std::unordered_map<std::int64_t, std::size_t> band_slot;
+  for (std::size_t i = 0; i < pf.size(); ++i) {
+    if (is_fluid(pf.kind[i]) && region_of(pf.pos[i]) == Region::Band)
+      band_slot.emplace(pf.id[i], i);
+  }
+  ParticleSet<D> copies;
+  std::vector<std::int64_t> copied_from;
+  for (std::size_t i = 0; i < pf.size(); ++i) {
+    if (!is_fluid(pf.kind[i]))
+      continue;
+    const Vec<D>& x = pf.pos[i];
+    const Region now = region_of(x);
+    const auto id = static_cast<std::size_t>(pf.id[i]);
+    const Region before = id < region_.size() ? region_[id] : now;
+    if (now == Region::Gone) {
+      erase[i] = 1;
+    } else if (before == Region::Band && now == Region::Active) {
+      // In through the face nearest to it: its copy enters the band's outer edge.
+      int face_axis = -1;
+      Real nearest = std::numeric_limits<Real>::infinity(), shift = 0;
+      for (int k = 0; k < D; ++k) {
+        if (!box_.interface[k])
+          continue;
+        if (x[k] - box_.lo[k] < nearest) {
+          nearest = x[k] - box_.lo[k];
+          face_axis = k;
+          shift = -box_.band;
+        }
+        if (box_.hi[k] - x[k] < nearest) {
+          nearest = box_.hi[k] - x[k];
+          face_axis = k;
+          shift = box_.band;
+        }
+      }
+      Vec<D> c = x;
+      c[face_axis] += shift;
+      const auto v = band_->field().at(c);
+      if (v.valid) {
+        copies.add(ParticleKind::Fluid, c, v.vel, v.rho, pf.mass[i]);
+        copied_from.push_back(pf.id[i]);
+      }
+    } else if (before == Region::Active && now == Region::Band) {
+      // Back out: its copy, where still in the band, leaves with it.
+      const auto twin = twin_.find(pf.id[i]);
+      if (twin != twin_.end()) {
+        const auto at = band_slot.find(twin->second);
+        if (at != band_slot.end())
+          erase[at->second] = 1;
+        twin_.erase(twin);
+      }
+    }
+  }
+  double erased_mass = 0;
+  const long erased = static_cast<long>(fine_.erase_fluid_if([&](std::size_t i) {
+    if (!erase[i])
+      return false;
+    erased_mass += pf.mass[i];
+    return true;
+  }));
+  counts_.erased += erased;
+  counts_.erased_mass += erased_mass;
+  const std::int64_t first = fine_.insert_fluid(copies);
+  for (std::size_t k = 0; k < copies.size(); ++k) {
+    twin_[copied_from[k]] = first + static_cast<std::int64_t>(k);
+    counts_.spawned_mass += copies.mass[k];
+  }
+  counts_.spawned += static_cast<long>(copies.size());
+  record_regions();
+  impose_fine_on_coarse();
+  counts_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <int D>
+void TwoLevelFluid<D>::impose_fine_on_coarse() {
+  LevelField<D> field(fine_.model(), fine_.domain());
+  field.bind(fine_.particles(), [&](const Vec<D>& x) { return in_box(x); });
+  ParticleSet<D>& pc = coarse_.mutable_particles();
+  const auto n = static_cast<std::ptrdiff_t>(pc.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    if (!is_fluid(pc.kind[i]) || !coarse_is_passive(pc.pos[i]))
+      continue;
+    const auto v = field.at(pc.pos[i]);
+    if (!v.valid)
+      continue;
+    pc.vel[i] = v.vel;
+    pc.rho[i] = v.rho;
+  }
+}
+
+template class TwoLevelFluid<2>;
+template class TwoLevelFluid<3>;
+
+}  // namespace kelp::sph
