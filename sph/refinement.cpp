@@ -24,6 +24,10 @@ constexpr Real kMinPressureOverB = -0.5;
 // particle at rest on the edge is not erased by its jitter.
 constexpr Real kEraseBeyondPerDp = 0.5;
 
+// The coarse step is cut to a whole number of fine steps less this fraction, so that the fine
+// level's CFL step may shrink that much before it needs an extra step.
+constexpr Real kFineStepMargin = 0.005;
+
 // One level's field as the other level samples it: Shepard velocity and p - rho0 g.x over the
 // level's fluid particles that `keep` selects.
 template <int D>
@@ -108,6 +112,19 @@ class TwoLevelFluid<D>::Band : public StepModifier<D> {
   }
   void set_reach(Real support) { field_reach_ = support; }
   const LevelField<D>& field() const { return field_; }
+
+  // Band particles follow the coarse field, not the fine pass: their rates (one-sided at the
+  // band's outer edge, where the fine level ends) neither move them nor limit the time step.
+  void after_rates(Real /*t*/, const ParticleSet<D>& p, Rates<D>& r) override {
+    const auto n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      if (is_fluid(p.kind[i]) && owner_.in_band(p.pos[i])) {
+        r.acc[i] = Vec<D>::Zero();
+        r.drho[i] = 0;
+      }
+    }
+  }
 
   void before_step(Real /*t*/, const ParticleSet<D>& p) override {
     start_pos_ = p.pos;
@@ -245,12 +262,33 @@ bool TwoLevelFluid<D>::coarse_is_passive(const Vec<D>& x) const {
 
 template <int D>
 void TwoLevelFluid<D>::step(Real dt_cap) {
+  // The coarse step a whole number of the fine level's latest steps (less a margin for the
+  // change of its CFL step), so that the fine level fills it with that many equal steps.
+  const Real dt_fine = fine_.last_dt().dt, dt_coarse = coarse_.last_dt().dt;
+  if (dt_fine > 0 && dt_coarse > 0) {
+    const Real fit =
+        std::max(Real(1), std::round(dt_coarse / dt_fine)) * dt_fine * (1 - kFineStepMargin);
+    dt_cap = dt_cap > 0 ? std::min(dt_cap, fit) : fit;
+  }
   coarse_.step(dt_cap);
   const auto t0 = std::chrono::steady_clock::now();
   band_->bind(coarse_.particles());
   counts_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  fine_.advance_to(coarse_.time());
+  catch_up_fine();
   exchange();
+}
+
+// The fine level to the coarse level's time in equal steps no longer than its latest CFL step
+// (Simulation::advance_to would take the remainder of each coarse step as a step of its own).
+template <int D>
+void TwoLevelFluid<D>::catch_up_fine() {
+  const Real t_end = coarse_.time();
+  while (t_end - fine_.time() > 1e-12 * std::max(Real(1), t_end)) {
+    const Real left = t_end - fine_.time();
+    const Real dt = fine_.last_dt().dt;
+    const Real steps = dt > 0 ? std::max(Real(1), std::ceil(left / dt * (1 - 1e-9))) : 1;
+    fine_.step(left / steps);
+  }
 }
 
 template <int D>

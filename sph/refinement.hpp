@@ -94,6 +94,7 @@ class TwoLevelFluid {
   enum class Region : std::uint8_t { Active, Band, Gone };
   Region region_of(const Vec<D>& x) const;
   void record_regions();  // region_ of every fine fluid particle now
+  void catch_up_fine();
   void exchange();
   void impose_fine_on_coarse();
 

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <random>
 
-#include "refinement_cases.hpp"
+#include "refinement_checks.hpp"
 
 namespace kelp::sph {
 namespace {

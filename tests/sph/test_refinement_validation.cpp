@@ -2,7 +2,7 @@
 // a tank with a fine box in its middle, interfaces on both horizontal axes, for 5 s (the
 // issue's test): velocities under 1 % of sqrt(g h), hydrostatic pressure within 1 % at gauges
 // in both zones, the fine level's fluid held.
-#include "refinement_cases.hpp"
+#include "refinement_checks.hpp"
 
 namespace kelp::sph {
 namespace {

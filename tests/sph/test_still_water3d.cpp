@@ -55,7 +55,8 @@ TEST(SphStillWater3d, VerletWendlandHydrostaticAndFlat) {
                         x[1] < side - 2 * h && x[2] > 2 * h && x[2] < depth - 2 * h;
     if (!inside)
       continue;
-    max_err = std::max(max_err, std::abs(press[i] - rho0 * g * (depth - x[2])) / (rho0 * g * depth));
+    max_err =
+        std::max(max_err, std::abs(press[i] - rho0 * g * (depth - x[2])) / (rho0 * g * depth));
     ++interior;
   }
   GaugeSampler<3> gauge(sim.model(), sim.domain());
