@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   const Real width = argc > 2 ? std::atof(argv[2]) : 0.4;
   const Real t_end = argc > 3 ? std::atof(argv[3]) : 0.5;
   RefinementBox<2> box;
-  box.lo = Vec<2>(0.5 * (length - width), -1);
+  box.lo = Vec<2>(0.5 * (length - width), 0);  // the bed
   box.hi = Vec<2>(0.5 * (length + width), 1);
   box.interface = {true, false};
   box.band = 0.04;
@@ -63,8 +63,9 @@ int main(int argc, char** argv) {
   opt.dp = kDpCoarse;
   FluidOptions<2> fopt = opt;
   fopt.dp = kDpFine;
-  TwoLevelFluid<2> two(test::open_tank<2>(Vec<2>(length, 0), kDepth, opt),
-                       test::fine_column<2>(box, kDepth, fopt), box);
+  Simulation<2> coarse = test::open_tank<2>(Vec<2>(length, 0), kDepth, opt);
+  Simulation<2> fine_level = make_fine_level<2>(box, fopt, coarse.domain(), kDepth);
+  TwoLevelFluid<2> two(std::move(coarse), std::move(fine_level), box);
   const std::size_t nc = two.coarse().particles().count(ParticleKind::Fluid);
   const std::size_t nf = two.fine().particles().count(ParticleKind::Fluid);
   const auto t0 = std::chrono::steady_clock::now();

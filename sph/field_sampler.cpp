@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -118,11 +119,13 @@ typename FieldSampler<D>::Sample FieldSampler<D>::velocity_and_pressure(const Ve
 }
 
 template <int D>
-typename FieldSampler<D>::Matrix FieldSampler<D>::velocity_gradient(const Vec<D>& x) const {
-  // Unknowns [a; h G^T] per velocity component, offsets scaled by 1/h so that the system is
-  // dimensionless and its condition number means the same at every resolution.
+template <int C, class Values>
+std::optional<Eigen::Matrix<Real, D + 1, C>> FieldSampler<D>::linear_fit(const Vec<D>& x,
+                                                                         Values values) const {
+  // Unknowns [a; h G^T] per column, offsets scaled by 1/h so that the system is dimensionless
+  // and its condition number means the same at every resolution.
   using Sys = Eigen::Matrix<Real, D + 1, D + 1>;
-  using Rhs = Eigen::Matrix<Real, D + 1, D>;
+  using Rhs = Eigen::Matrix<Real, D + 1, C>;
   Sys a = Sys::Zero();
   Rhs rhs = Rhs::Zero();
   const Real inv_h = kernel_.inv_h();
@@ -130,20 +133,56 @@ typename FieldSampler<D>::Matrix FieldSampler<D>::velocity_gradient(const Vec<D>
     const Real w = vol_[j] * kernel_.w(r);
     const Vec<D> gw = (vol_[j] * kernel_.grad_factor(r) * kernel_.h()) * d;  // h V grad_x W
     const Vec<D> off = -d * inv_h;                                           // (x_j - x) / h
+    const Eigen::Matrix<Real, 1, C> v = values(j);
     a(0, 0) += w;
     a.template block<1, D>(0, 1) += w * off.transpose();
     a.template block<D, 1>(1, 0) += gw;
     a.template block<D, D>(1, 1) += gw * off.transpose();
-    rhs.row(0) += w * vel_[j].transpose();
-    rhs.template block<D, D>(1, 0) += gw * vel_[j].transpose();
+    rhs.row(0) += w * v;
+    rhs.template block<D, C>(1, 0) += gw * v;
   });
   if (!(a(0, 0) > 0))
-    return Matrix::Constant(kNaN);
+    return std::nullopt;
   const Eigen::PartialPivLU<Sys> lu(a);
   if (!(lu.rcond() > kMinRcond))
+    return std::nullopt;
+  return Rhs(lu.solve(rhs));
+}
+
+template <int D>
+typename FieldSampler<D>::Matrix FieldSampler<D>::velocity_gradient(const Vec<D>& x) const {
+  const auto sol = linear_fit<D>(x, [&](std::size_t j) { return vel_[j].transpose(); });
+  if (!sol)
     return Matrix::Constant(kNaN);
-  const Rhs sol = lu.solve(rhs);  // row 0: a^T; rows 1..D: h G^T
-  return sol.template block<D, D>(1, 0).transpose() * inv_h;
+  // Row 0: a^T; rows 1..D: h G^T.
+  return sol->template block<D, D>(1, 0).transpose() * kernel_.inv_h();
+}
+
+template <int D>
+typename FieldSampler<D>::Sample FieldSampler<D>::corrected_velocity_and_pressure(
+    const Vec<D>& x) const {
+  Sample shepard = velocity_and_pressure(x);
+  if (!(shepard.fluid_fraction > 0))
+    return shepard;
+  const auto sol = linear_fit<D + 1>(x, [&](std::size_t j) {
+    Eigen::Matrix<Real, 1, D + 1> v;
+    v << vel_[j].transpose(), press_[j];
+    return v;
+  });
+  if (!sol)
+    return shepard;
+  // Limited to the range of the values summed (a linear fit extrapolates at the edge of the
+  // particles, e.g. above a free surface).
+  Vec<D> lo = Vec<D>::Constant(std::numeric_limits<Real>::infinity()), hi = -lo;
+  Real p_lo = std::numeric_limits<Real>::infinity(), p_hi = -p_lo;
+  for_each_near(x, [&](std::size_t j, const Vec<D>&, Real) {
+    lo = lo.cwiseMin(vel_[j]);
+    hi = hi.cwiseMax(vel_[j]);
+    p_lo = std::min(p_lo, press_[j]);
+    p_hi = std::max(p_hi, press_[j]);
+  });
+  const Vec<D> v = sol->template block<1, D>(0, 0).transpose().cwiseMax(lo).cwiseMin(hi);
+  return {v, std::clamp((*sol)(0, D), p_lo, p_hi), shepard.fluid_fraction};
 }
 
 template <int D>

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -63,6 +64,11 @@ class FieldSampler {
     Real fluid_fraction;
   };
   Sample velocity_and_pressure(const Vec<D>& x) const;
+  // The same values from the linearly corrected fit of velocity_gradient (its constant term),
+  // limited per component to the range of the values within 2h: exact for linear fields, also
+  // where the support is one-sided (a bed, a free surface, the edge of the bound particles),
+  // and bounded as the Shepard values are; the Shepard values where that system is singular.
+  Sample corrected_velocity_and_pressure(const Vec<D>& x) const;
   Matrix velocity_gradient(const Vec<D>& x) const;
   Eigen::Vector3d vorticity(const Vec<D>& x) const;
   Real elevation(const Vec<D>& x, SurfaceScan scan = SurfaceScan::FromBottom) const;
@@ -75,6 +81,10 @@ class FieldSampler {
   const Domain<D>& domain() const { return grid_.domain(); }
 
  private:
+  // The linearly corrected fit at x of C values per particle (values(j): a 1 x C row): rows
+  // [a; h G^T] of value and gradient, nullopt where the system is singular.
+  template <int C, class Values>
+  std::optional<Eigen::Matrix<Real, D + 1, C>> linear_fit(const Vec<D>& x, Values values) const;
   // Calls f(j, d = x - x_j, r = |d|) for every bound particle within 2h of x.
   template <class F>
   void for_each_near(const Vec<D>& x, F&& f) const;

@@ -1,6 +1,9 @@
 // TwoLevelFluid: the two levels' coupling (definitions in sph/refinement.hpp).
 #include "sph/refinement.hpp"
 
+#include "sph/geometry.hpp"
+#include "sph/mdbc.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,12 +27,18 @@ constexpr Real kMinPressureOverB = -0.5;
 // particle at rest on the edge is not erased by its jitter.
 constexpr Real kEraseBeyondPerDp = 0.5;
 
+// A copy is made only below the coarse level's surface (its fluid fraction there at least this)
+// and where no fine particle lies within kCopyMinGapPerDp fine dp of it.
+constexpr Real kCopyMinFluidFraction = 0.5;
+constexpr Real kCopyMinGapPerDp = 0.5;
+
 // The coarse step is cut to a whole number of fine steps less this fraction, so that the fine
 // level's CFL step may shrink that much before it needs an extra step.
 constexpr Real kFineStepMargin = 0.005;
 
-// One level's field as the other level samples it: Shepard velocity and p - rho0 g.x over the
-// level's fluid particles that `keep` selects.
+// One level's field as the other level samples it: the linearly corrected interpolation
+// (FieldSampler::corrected_velocity_and_pressure) of velocity and p - rho0 g.x over the level's
+// fluid particles that `keep` selects.
 template <int D>
 class LevelField {
  public:
@@ -55,13 +64,14 @@ class LevelField {
     Vec<D> vel;
     Real rho;
     bool valid;
+    Real fluid_fraction;  // S of the sampled level at the point
   };
   Value at(const Vec<D>& x) const {
-    const auto s = sampler_.velocity_and_pressure(x);
+    const auto s = sampler_.corrected_velocity_and_pressure(x);
     if (!(s.fluid_fraction > 0))
-      return {Vec<D>::Zero(), eos_.rho0, false};
+      return {Vec<D>::Zero(), eos_.rho0, false, 0};
     const Real p = std::max(s.pressure + hydrostatic(x), kMinPressureOverB * eos_.b);
-    return {s.velocity, eos_.density(p), true};
+    return {s.velocity, eos_.density(p), true, s.fluid_fraction};
   }
 
  private:
@@ -111,6 +121,7 @@ class TwoLevelFluid<D>::Band : public StepModifier<D> {
     });
   }
   void set_reach(Real support) { field_reach_ = support; }
+  void set_floor(Real z) { floor_ = z; }
   const LevelField<D>& field() const { return field_; }
 
   // Band particles follow the coarse field, not the fine pass: their rates (one-sided at the
@@ -156,6 +167,10 @@ class TwoLevelFluid<D>::Band : public StepModifier<D> {
           x[k] -= len * std::floor((x[k] - dom.lo[k]) / len);
         }
       }
+      if (x[D - 1] < floor_) {
+        x[D - 1] = floor_;
+        p.vel[i][D - 1] = std::max(p.vel[i][D - 1], Real(0));
+      }
       p.pos[i] = x;
     }
   }
@@ -164,7 +179,43 @@ class TwoLevelFluid<D>::Band : public StepModifier<D> {
   const TwoLevelFluid<D>& owner_;
   LevelField<D> field_;
   Real field_reach_ = 0;
-  std::vector<Vec<D>> start_pos_, start_vel_;  // every slot at the start of the fine step
+  Real floor_ = -std::numeric_limits<Real>::infinity();  // lowest z of a band particle [m]
+  std::vector<Vec<D>> start_pos_, start_vel_;            // every slot at the start of the fine step
+};
+
+// The coarse level's StepModifier for its passive core: those particles keep the velocity and
+// density the exchange gave them through the next coarse step (rates zeroed: they move with that
+// velocity), so the coarse pass does not move them away from the fine level's flow.
+template <int D>
+class TwoLevelFluid<D>::Core : public StepModifier<D> {
+ public:
+  explicit Core(const TwoLevelFluid<D>& owner) : owner_(owner) {}
+  void after_rates(Real /*t*/, const ParticleSet<D>& p, Rates<D>& r) override {
+    const auto n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      if (is_fluid(p.kind[i]) && owner_.coarse_is_passive(p.pos[i])) {
+        r.acc[i] = Vec<D>::Zero();
+        r.drho[i] = 0;
+      }
+    }
+  }
+  // Held velocities do not stop at the bed: a passive particle is kept half a coarse dp above
+  // it.
+  void after_step(Real /*t_new*/, Real /*dt*/, ParticleSet<D>& p) override {
+    const Real floor = owner_.box().lo[D - 1] + 0.5 * owner_.coarse().model().opt.dp;
+    const auto n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      if (is_fluid(p.kind[i]) && p.pos[i][D - 1] < floor && owner_.coarse_is_passive(p.pos[i])) {
+        p.pos[i][D - 1] = floor;
+        p.vel[i][D - 1] = std::max(p.vel[i][D - 1], Real(0));
+      }
+    }
+  }
+
+ private:
+  const TwoLevelFluid<D>& owner_;
 };
 
 template <int D>
@@ -225,7 +276,9 @@ TwoLevelFluid<D>::TwoLevelFluid(Simulation<D> coarse, Simulation<D> fine,
   }
   band_ = std::make_shared<Band>(*this, mc, coarse_.domain());
   band_->set_reach(support_c);
+  band_->set_floor(box_.lo[D - 1] + 0.5 * mf.opt.dp);
   fine_.add_modifier(band_);
+  coarse_.add_modifier(std::make_shared<Core>(*this));
   band_->bind(coarse_.particles());
   band_->after_step(fine_.time(), 0, fine_.mutable_particles());  // no step yet: values only
   impose_fine_on_coarse();
@@ -340,6 +393,21 @@ void TwoLevelFluid<D>::exchange() {
   }
   ParticleSet<D> copies;
   std::vector<std::int64_t> copied_from;
+  // Where a copy would meet a fine particle (the band's flow is not a rigid translation: near
+  // the surface and the bed its particles are not where the conveyor expects), none is made.
+  const Real room = kCopyMinGapPerDp * fine_.model().opt.dp;
+  CellGrid<D> grid(fine_.domain(), room, 1);
+  grid.build(pf.pos);
+  auto copy_has_room = [&](const Vec<D>& c) {
+    bool free = true;
+    grid.for_each_candidate_run_at(c, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end && free; ++k) {
+        if (grid.displacement(c, pf.pos[grid.order()[k]]).squaredNorm() < room * room)
+          free = false;
+      }
+    });
+    return free;
+  };
   for (std::size_t i = 0; i < pf.size(); ++i) {
     if (!is_fluid(pf.kind[i]))
       continue;
@@ -370,7 +438,7 @@ void TwoLevelFluid<D>::exchange() {
       Vec<D> c = x;
       c[face_axis] += shift;
       const auto v = band_->field().at(c);
-      if (v.valid) {
+      if (v.valid && v.fluid_fraction >= kCopyMinFluidFraction && copy_has_room(c)) {
         copies.add(ParticleKind::Fluid, c, v.vel, v.rho, pf.mass[i]);
         copied_from.push_back(pf.id[i]);
       }
@@ -423,6 +491,55 @@ void TwoLevelFluid<D>::impose_fine_on_coarse() {
   }
 }
 
+template <int D>
+Simulation<D> make_fine_level(const RefinementBox<D>& box, FluidOptions<D> fine,
+                              const Domain<D>& coarse_domain, Real depth, int layers) {
+  fine.h_swl = depth;
+  const Real bed_z = box.lo[D - 1];
+  const Real dp = fine.dp;
+  const Real reach = 2.0 * smoothing_length<D>(fine.coefh, dp) + box.band;
+  Vec<D> lo = coarse_domain.lo, hi = coarse_domain.hi, bed_lo, bed_hi;
+  Domain<D> dom = coarse_domain;
+  for (int k = 0; k < D - 1; ++k) {
+    if (box.interface[k]) {
+      lo[k] = box.lo[k] - box.band;
+      hi[k] = box.hi[k] + box.band;
+      bed_lo[k] = std::floor((box.lo[k] - reach) / dp) * dp;
+      bed_hi[k] = std::ceil((box.hi[k] + reach) / dp) * dp;
+      dom.lo[k] = bed_lo[k] - 2 * dp;
+      dom.hi[k] = bed_hi[k] + 2 * dp;
+      dom.periodic[k] = false;
+    } else if (coarse_domain.periodic[k]) {
+      bed_lo[k] = lo[k];
+      bed_hi[k] = hi[k];
+    } else {
+      refuse("axis " + std::to_string(k) +
+             " is neither an interface of the box nor periodic; the fine level has no side walls");
+    }
+  }
+  if (box.interface[D - 1])
+    refuse("the vertical axis cannot be an interface: the box spans the water column");
+  lo[D - 1] = bed_z;
+  hi[D - 1] = bed_z + depth;
+  bed_lo[D - 1] = bed_z - layers * dp;
+  bed_hi[D - 1] = bed_z;
+  ParticleSet<D> p;
+  add_box<D>(p, ParticleKind::Fluid, {lo, hi}, dp, fine.rho0);
+  add_box<D>(p, ParticleKind::FixedBoundary, {bed_lo, bed_hi}, dp, fine.rho0);
+  if (fine.boundary == BoundaryMethod::Mdbc)
+    assign_ghost_offsets<D>(p, solid_box<D>({bed_lo, bed_hi}), dp);
+  const FluidModel<D> m = make_fluid_model(fine);
+  const Real g = fine.gravity.norm();
+  set_hydrostatic_density<D>(p, ParticleKind::Fluid, bed_z + depth, fine.rho0, fine.gamma, m.c0, g);
+  set_hydrostatic_density<D>(p, ParticleKind::FixedBoundary, bed_z + depth, fine.rho0, fine.gamma,
+                             m.c0, g);
+  return Simulation<D>(std::move(p), m, dom);
+}
+
+template Simulation<2> make_fine_level<2>(const RefinementBox<2>&, FluidOptions<2>,
+                                          const Domain<2>&, Real, int);
+template Simulation<3> make_fine_level<3>(const RefinementBox<3>&, FluidOptions<3>,
+                                          const Domain<3>&, Real, int);
 template class TwoLevelFluid<2>;
 template class TwoLevelFluid<3>;
 

@@ -17,7 +17,9 @@ namespace kelp::sph {
 
 // The box B where the fine level is the solution, and the widths of the two overlaps. Along an
 // interface axis B's two faces are interfaces with the coarse level; along the others the box
-// must span the whole fluid (e.g. from the bed to above every crest on the vertical axis).
+// must span the whole fluid. On the vertical axis lo is the bed (a flat bed: passive particles,
+// which follow the other level's flow, are kept half their dp above it) and hi above every
+// crest.
 template <int D>
 struct RefinementBox {
   Vec<D> lo = Vec<D>::Zero();  // [m]
@@ -48,18 +50,22 @@ struct LevelExchangeCounts {
 //   1. a band particle that has entered B since the last exchange leaves a copy `band` behind
 //      it (across the face it came through, so at the band's outer edge), with its mass and the
 //      coarse field's velocity and density there: the band keeps its particles, and what flows
-//      into B is what the band takes in from the coarse level;
+//      into B is what the band takes in from the coarse level. No copy is made above the coarse
+//      level's surface (its fluid fraction under 1/2) or within half a fine dp of a fine
+//      particle (where the band's flow has not moved as a rigid translation);
 //   2. an active particle that has gone back out into the band takes its copy with it (erased,
 //      if it is still in the band): flow that reverses at the face (waves, jitter at rest)
 //      creates nothing;
 //   3. fine particles that have left the band outwards (half a fine dp beyond its edge) are
 //      erased;
-//   4. coarse fluid particles deeper than coarse_margin inside B take the fine field.
-// The fields are Shepard interpolations of velocity and of p - rho0 g.x (the hydrostatic part
-// taken out and added back at the target point, so a hydrostatic column is carried exactly
-// whatever the kernel's one-sided support at a bed or surface); the density is the EOS's at the
-// pressure. Both levels must share the EOS (rho0, c0, gamma), gravity and time scheme, with dp
-// fine < dp coarse (std::invalid_argument otherwise).
+//   4. coarse fluid particles deeper than coarse_margin inside B take the fine field, and keep
+//      that velocity and density through the next coarse step (their rates zeroed).
+// The fields are linearly corrected interpolations (FieldSampler::corrected_velocity_and_pressure:
+// exact for linear fields, so the normal velocity falls towards a bed) of velocity and of
+// p - rho0 g.x (the hydrostatic part taken out and added back at the target point, so a
+// hydrostatic column is carried exactly whatever the kernel's one-sided support at a bed or
+// surface); the density is the EOS's at the pressure. Both levels must share the EOS (rho0, c0,
+// gamma), gravity and time scheme, with dp fine < dp coarse (std::invalid_argument otherwise).
 template <int D>
 class TwoLevelFluid {
  public:
@@ -89,6 +95,7 @@ class TwoLevelFluid {
   bool coarse_is_passive(const Vec<D>& x) const;
 
   class Band;  // the fine level's StepModifier that imposes the coarse field on the band
+  class Core;  // the coarse level's StepModifier that holds the passive core's state
 
  private:
   enum class Region : std::uint8_t { Active, Band, Gone };
@@ -106,5 +113,17 @@ class TwoLevelFluid {
   std::vector<Region> region_;                           // by fine id, at the last exchange
   std::unordered_map<std::int64_t, std::int64_t> twin_;  // fine id -> id of its copy
 };
+
+// The fine level of a box over its flat bed (z = box.lo's), for a scene whose water is at rest
+// `depth` deep: fine fluid on the fine lattice over B and its band below the still level, a bed
+// of `layers` layers reaching 2 h past the band, hydrostatic density (as a coarse level built at
+// rest has), mDBC ghost offsets of the bed when the options ask for mDBC. Its domain is the
+// coarse domain's along the axes that are not interfaces (periodicity included), and the band
+// with the bed's reach and 2 dp along the interface axes. A horizontal axis that is not an
+// interface must be periodic in the coarse domain (the fine level has no side walls);
+// std::invalid_argument otherwise.
+template <int D>
+Simulation<D> make_fine_level(const RefinementBox<D>& box, FluidOptions<D> fine,
+                              const Domain<D>& coarse_domain, Real depth, int layers = 3);
 
 }  // namespace kelp::sph

@@ -9,6 +9,7 @@ add_executable(test_flume
   test_absorption.cpp
   test_wave_window.cpp
   test_canopy.cpp
+  test_refined_flume.cpp
 )
 target_link_libraries(test_flume PRIVATE GTest::gtest_main kelp_sph kelp_hydro kelp_casefile
                       kelp_app kelp_warnings)

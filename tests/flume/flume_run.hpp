@@ -11,6 +11,7 @@
 
 #include "hydro/wavemaker.hpp"
 #include "sph/gauges.hpp"
+#include "sph/refinement.hpp"
 #include "sph/wave_flume.hpp"
 
 namespace kelp::flume {
@@ -42,6 +43,9 @@ struct FlumeRunConfig {
   Real sample_dt = 0.01;                // [s]
   Real width = 0;                       // 3D only
   bool verbose = false;
+  // A full-depth fine box from refine_x0 to refine_x1 at dp refine_dp (sph/refinement.hpp) when
+  // refine_dp > 0: band 2 h_fine rounded up to a fine dp, coarse margin 2 h_coarse likewise.
+  Real refine_x0 = 0, refine_x1 = 0, refine_dp = 0;  // [m]
 };
 
 struct FlumeRecord {
@@ -55,6 +59,8 @@ struct FlumeRecord {
   long steps = 0;
   double wall_s = 0;
   std::vector<sph::PaddleSample<2>> paddle;  // 2D runs only
+  long fine_steps = 0;                       // refined runs: the fine level's steps
+  sph::LevelExchangeCounts exchange;         // refined runs
 };
 
 template <int D>
@@ -75,26 +81,67 @@ FlumeRecord run_flume(const FlumeRunConfig& c) {
   spec.fluid.viscosity = c.viscosity;
   spec.fluid.scheme = c.scheme;
   auto flume = sph::make_wave_flume<D>(spec, motion, wm.max_excursion());
-  auto& sim = *flume.sim;
+  std::unique_ptr<sph::TwoLevelFluid<D>> two;
+  if (c.refine_dp > 0) {
+    sph::RefinementBox<D> box;
+    box.lo = sph::Vec<D>::Constant(-1);
+    box.hi = sph::Vec<D>::Constant(1);
+    box.lo[D - 1] = 0;  // the bed
+    box.lo[0] = c.refine_x0;
+    box.hi[0] = c.refine_x1;
+    box.interface[0] = true;
+    auto round_up = [](Real x, Real dp) { return std::ceil(x / dp - 1e-9) * dp; };
+    box.band = round_up(2.0 * sph::smoothing_length<D>(c.coefh, c.refine_dp), c.refine_dp);
+    box.coarse_margin = round_up(2.0 * flume.sim->model().h, c.dp);
+    sph::FluidOptions<D> fine = flume.sim->model().opt;
+    fine.dp = c.refine_dp;
+    auto fine_level = sph::make_fine_level<D>(box, fine, flume.sim->domain(), kDepth);
+    two =
+        std::make_unique<sph::TwoLevelFluid<D>>(std::move(*flume.sim), std::move(fine_level), box);
+  }
+  const sph::Simulation<D>& sim = two ? two->coarse() : *flume.sim;
+  // Gauges in the fine box read the fine level (its particles inside the box), the others the
+  // coarse level.
   sph::GaugeSampler<D> gauge(sim.model(), sim.domain());
+  std::unique_ptr<sph::GaugeSampler<D>> fine_gauge;
+  if (two)
+    fine_gauge = std::make_unique<sph::GaugeSampler<D>>(two->fine().model(), two->fine().domain());
+  auto gauge_at = [&](const sph::Vec<D>& x) -> const sph::GaugeSampler<D>& {
+    return two && two->in_box(x) ? *fine_gauge : gauge;
+  };
   FlumeRecord r;
   r.eta.resize(c.gauges_x.size());
   r.u.resize(c.probes_x.size());
-  r.particles = sim.particles().size();
+  r.particles = sim.particles().size() + (two ? two->fine().particles().size() : 0);
+  sph::ParticleSet<D> active;  // the fine level's particles inside the box (its gauge's)
   const auto start = std::chrono::steady_clock::now();
   const int n = static_cast<int>(std::lround(c.t_end / c.sample_dt));
   for (int k = 0; k <= n; ++k) {
     const Real t = k * c.sample_dt;
-    if (t > 0)
-      sim.advance_to(t);
+    if (t > 0) {
+      if (two)
+        two->advance_to(t);
+      else
+        flume.sim->advance_to(t);
+    }
     gauge.bind(sim.particles());
+    if (two) {
+      active = two->fine().particles();
+      std::vector<std::size_t> keep;
+      for (std::size_t i = 0; i < active.size(); ++i) {
+        if (!sph::is_fluid(active.kind[i]) || two->in_box(active.pos[i]))
+          keep.push_back(i);
+      }
+      active.permute(keep);
+      fine_gauge->bind(active);
+    }
     r.t.push_back(t);
     for (std::size_t g = 0; g < c.gauges_x.size(); ++g) {
       sph::Vec<D> x = sph::Vec<D>::Zero();
       x[0] = c.gauges_x[g];
       if (D == 3)
         x[1] = 0.5 * c.width;
-      r.eta[g].push_back(gauge.elevation(x) - kDepth);
+      r.eta[g].push_back(gauge_at(x).elevation(x) - kDepth);
     }
     for (std::size_t g = 0; g < c.probes_x.size(); ++g) {
       sph::Vec<D> x = sph::Vec<D>::Zero();
@@ -102,7 +149,7 @@ FlumeRecord run_flume(const FlumeRunConfig& c) {
       x[D - 1] = c.probe_z;
       if (D == 3)
         x[1] = 0.5 * c.width;
-      r.u[g].push_back(gauge.velocity(x)[0]);
+      r.u[g].push_back(gauge_at(x).velocity(x)[0]);
     }
     if (c.verbose && k % 100 == 0) {
       std::printf("t = %.2f s, steps %ld, eta0 = %.4f m, %.1f s wall\n", t, sim.steps(),
@@ -113,6 +160,10 @@ FlumeRecord run_flume(const FlumeRunConfig& c) {
   }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   r.steps = sim.steps();
+  if (two) {
+    r.fine_steps = two->fine().steps();
+    r.exchange = two->counts();
+  }
   const auto& p = sim.particles();
   const Real face = motion->displacement(sim.time());
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -49,7 +49,9 @@ void still_water_two_levels(const Vec<D>& extent, Real depth, const RefinementBo
   FluidOptions<D> fopt = opt;
   fopt.dp = dpf;
   fopt.h_swl = depth;
-  TwoLevelFluid<D> two(open_tank<D>(extent, depth, opt), fine_column<D>(box, depth, fopt), box);
+  Simulation<D> coarse = open_tank<D>(extent, depth, opt);
+  Simulation<D> fine = make_fine_level<D>(box, fopt, coarse.domain(), depth);
+  TwoLevelFluid<D> two(std::move(coarse), std::move(fine), box);
   const Real coarse_mass = two.coarse().total_mass();
   const std::size_t fine_fluid0 = two.fine().particles().count(ParticleKind::Fluid);
   two.advance_to(t_end);

@@ -21,7 +21,7 @@ namespace {
 // level, the coarse one's (test_refinement_validation.cpp: the same in 3D over 5 s).
 TEST(Refinement, StillWaterTwoLevelsStaysHydrostaticAtRest) {
   RefinementBox<2> box;
-  box.lo = Vec<2>(0.26, -1);
+  box.lo = Vec<2>(0.26, 0);  // the bed
   box.hi = Vec<2>(0.54, 1);
   box.interface = {true, false};
   box.band = 0.04;           // >= 2 h_fine = 0.028 m, a whole number of coarse dp

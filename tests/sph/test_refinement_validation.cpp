@@ -9,7 +9,7 @@ namespace {
 
 TEST(RefinementValidation, StillWater3dTwoLevelsStaysHydrostaticAtRestFor5s) {
   RefinementBox<3> box;
-  box.lo = Vec<3>(0.2, 0.1, -1);
+  box.lo = Vec<3>(0.2, 0.1, 0);  // the bed
   box.hi = Vec<3>(0.4, 0.3, 1);
   box.interface = {true, true, false};
   box.band = 0.04;           // >= 2 h_fine = 0.035 m
