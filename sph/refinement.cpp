@@ -32,6 +32,12 @@ constexpr Real kEraseBeyondPerDp = 0.5;
 constexpr Real kCopyMinFluidFraction = 0.5;
 constexpr Real kCopyMinGapPerDp = 0.5;
 
+// The band's outer layer is refilled (fill_outer_layer) over this fraction of the band's width,
+// where no fine particle lies within kFillGapPerDp fine dp of a lattice point (a regular
+// lattice leaves no point further than 0.71 dp from a particle in 2D, 0.87 dp in 3D).
+constexpr Real kFillLayerPerBand = 0.5;
+constexpr Real kFillGapPerDp = 0.95;
+
 // The coarse step is cut to a whole number of fine steps less this fraction, so that the fine
 // level's CFL step may shrink that much before it needs an extra step.
 constexpr Real kFineStepMargin = 0.005;
@@ -121,33 +127,14 @@ class TwoLevelFluid<D>::Band : public StepModifier<D> {
     });
   }
   void set_reach(Real support) { field_reach_ = support; }
-  void set_floor(Real z) { floor_ = z; }
   const LevelField<D>& field() const { return field_; }
 
-  // Band particles follow the coarse field, not the fine pass: their rates (one-sided at the
-  // band's outer edge, where the fine level ends) neither move them nor limit the time step.
-  void after_rates(Real /*t*/, const ParticleSet<D>& p, Rates<D>& r) override {
-    const auto n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      if (is_fluid(p.kind[i]) && owner_.in_band(p.pos[i])) {
-        r.acc[i] = Vec<D>::Zero();
-        r.drho[i] = 0;
-      }
-    }
-  }
-
-  void before_step(Real /*t*/, const ParticleSet<D>& p) override {
-    start_pos_ = p.pos;
-    start_vel_ = p.vel;
-  }
-
-  // Band particles take the coarse velocity and density, and move with the velocity imposed at
-  // both ends of the step (trapezoidal): the fine pass's one-sided forces at the band's outer
-  // edge never displace them.
-  void after_step(Real /*t_new*/, Real dt, ParticleSet<D>& p) override {
-    const Domain<D>& dom = owner_.fine().domain();
-    const bool moved = start_pos_.size() == p.size();
+  // Band particles take the coarse velocity and density after every fine step. They are
+  // integrated as any other fine particle in between (so the fine level's walls and pressure
+  // keep them off the bed and ordered); at the band's outer edge, where their support is
+  // one-sided, the pass pushes them outwards by about dt^2 |a| / 2 per step, which the outer
+  // layer's refill makes good.
+  void after_step(Real /*t_new*/, Real /*dt*/, ParticleSet<D>& p) override {
     const auto n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
@@ -158,20 +145,6 @@ class TwoLevelFluid<D>::Band : public StepModifier<D> {
         continue;  // spray beyond the coarse fluid: it keeps its own state
       p.vel[i] = v.vel;
       p.rho[i] = v.rho;
-      if (!moved)
-        continue;
-      Vec<D> x = start_pos_[i] + 0.5 * dt * (start_vel_[i] + v.vel);
-      for (int k = 0; k < D; ++k) {
-        if (dom.periodic[k]) {
-          const Real len = dom.hi[k] - dom.lo[k];
-          x[k] -= len * std::floor((x[k] - dom.lo[k]) / len);
-        }
-      }
-      if (x[D - 1] < floor_) {
-        x[D - 1] = floor_;
-        p.vel[i][D - 1] = std::max(p.vel[i][D - 1], Real(0));
-      }
-      p.pos[i] = x;
     }
   }
 
@@ -181,41 +154,6 @@ class TwoLevelFluid<D>::Band : public StepModifier<D> {
   Real field_reach_ = 0;
   Real floor_ = -std::numeric_limits<Real>::infinity();  // lowest z of a band particle [m]
   std::vector<Vec<D>> start_pos_, start_vel_;            // every slot at the start of the fine step
-};
-
-// The coarse level's StepModifier for its passive core: those particles keep the velocity and
-// density the exchange gave them through the next coarse step (rates zeroed: they move with that
-// velocity), so the coarse pass does not move them away from the fine level's flow.
-template <int D>
-class TwoLevelFluid<D>::Core : public StepModifier<D> {
- public:
-  explicit Core(const TwoLevelFluid<D>& owner) : owner_(owner) {}
-  void after_rates(Real /*t*/, const ParticleSet<D>& p, Rates<D>& r) override {
-    const auto n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      if (is_fluid(p.kind[i]) && owner_.coarse_is_passive(p.pos[i])) {
-        r.acc[i] = Vec<D>::Zero();
-        r.drho[i] = 0;
-      }
-    }
-  }
-  // Held velocities do not stop at the bed: a passive particle is kept half a coarse dp above
-  // it.
-  void after_step(Real /*t_new*/, Real /*dt*/, ParticleSet<D>& p) override {
-    const Real floor = owner_.box().lo[D - 1] + 0.5 * owner_.coarse().model().opt.dp;
-    const auto n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      if (is_fluid(p.kind[i]) && p.pos[i][D - 1] < floor && owner_.coarse_is_passive(p.pos[i])) {
-        p.pos[i][D - 1] = floor;
-        p.vel[i][D - 1] = std::max(p.vel[i][D - 1], Real(0));
-      }
-    }
-  }
-
- private:
-  const TwoLevelFluid<D>& owner_;
 };
 
 template <int D>
@@ -276,11 +214,10 @@ TwoLevelFluid<D>::TwoLevelFluid(Simulation<D> coarse, Simulation<D> fine,
   }
   band_ = std::make_shared<Band>(*this, mc, coarse_.domain());
   band_->set_reach(support_c);
-  band_->set_floor(box_.lo[D - 1] + 0.5 * mf.opt.dp);
   fine_.add_modifier(band_);
-  coarse_.add_modifier(std::make_shared<Core>(*this));
   band_->bind(coarse_.particles());
   band_->after_step(fine_.time(), 0, fine_.mutable_particles());  // no step yet: values only
+  place_fill_points();
   impose_fine_on_coarse();
   record_regions();
 }
@@ -468,9 +405,79 @@ void TwoLevelFluid<D>::exchange() {
     counts_.spawned_mass += copies.mass[k];
   }
   counts_.spawned += static_cast<long>(copies.size());
+  fill_outer_layer();
   record_regions();
   impose_fine_on_coarse();
   counts_.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Fine lattice points in the band's outer layer (kFillLayerPerBand of the band deep, at least
+// one fine dp), along the interface axes' faces, over the box within the fine domain along the
+// others.
+template <int D>
+void TwoLevelFluid<D>::place_fill_points() {
+  const Real dp = fine_.model().opt.dp;
+  const Real layer = std::max(dp, kFillLayerPerBand * box_.band);
+  const Domain<D>& df = fine_.domain();
+  Vec<D> lo, hi;
+  for (int k = 0; k < D; ++k) {
+    lo[k] = box_.interface[k] ? box_.lo[k] - box_.band : std::max(box_.lo[k], df.lo[k]);
+    hi[k] = box_.interface[k] ? box_.hi[k] + box_.band : std::min(box_.hi[k], df.hi[k]);
+  }
+  std::array<long, D> n{};
+  long total = 1;
+  for (int k = 0; k < D; ++k) {
+    n[k] = std::max(0L, static_cast<long>(std::floor((hi[k] - lo[k]) / dp)));
+    total *= n[k];
+  }
+  fill_points_.clear();
+  for (long c = 0; c < total; ++c) {
+    Vec<D> x;
+    long rem = c;
+    for (int k = 0; k < D; ++k) {
+      x[k] = lo[k] + (static_cast<Real>(rem % n[k]) + 0.5) * dp;
+      rem /= n[k];
+    }
+    bool outer = false;
+    for (int k = 0; k < D; ++k) {
+      if (box_.interface[k] && (x[k] < lo[k] + layer || x[k] > hi[k] - layer))
+        outer = true;
+    }
+    if (outer)
+      fill_points_.push_back(x);
+  }
+}
+
+// The conveyor's copies are not made where the band's particles are not where it expects (no
+// room, above the coarse surface), so the band's outer layer can run short of particles; a
+// fill point with no fine particle within kFillGapPerDp fine dp, under the coarse surface, gets
+// one with the coarse field's velocity and density and the fine lattice's mass.
+template <int D>
+void TwoLevelFluid<D>::fill_outer_layer() {
+  const ParticleSet<D>& pf = fine_.particles();
+  const Real dp = fine_.model().opt.dp, gap = kFillGapPerDp * dp;
+  CellGrid<D> grid(fine_.domain(), gap, 1);
+  grid.build(pf.pos);
+  const Real mass = fine_.model().opt.rho0 * std::pow(dp, D);
+  ParticleSet<D> fills;
+  for (const Vec<D>& x : fill_points_) {
+    bool free = true;
+    grid.for_each_candidate_run_at(x, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end && free; ++k) {
+        if (grid.displacement(x, pf.pos[grid.order()[k]]).squaredNorm() < gap * gap)
+          free = false;
+      }
+    });
+    if (!free)
+      continue;
+    const auto v = band_->field().at(x);
+    if (!v.valid || v.fluid_fraction < kCopyMinFluidFraction)
+      continue;
+    fills.add(ParticleKind::Fluid, x, v.vel, v.rho, mass);
+  }
+  fine_.insert_fluid(fills);
+  counts_.filled += static_cast<long>(fills.size());
+  counts_.filled_mass += mass * static_cast<double>(fills.size());
 }
 
 template <int D>

@@ -17,9 +17,8 @@ namespace kelp::sph {
 
 // The box B where the fine level is the solution, and the widths of the two overlaps. Along an
 // interface axis B's two faces are interfaces with the coarse level; along the others the box
-// must span the whole fluid. On the vertical axis lo is the bed (a flat bed: passive particles,
-// which follow the other level's flow, are kept half their dp above it) and hi above every
-// crest.
+// must span the whole fluid. On the vertical axis lo is the bed (flat: make_fine_level builds
+// it there) and hi above every crest.
 template <int D>
 struct RefinementBox {
   Vec<D> lo = Vec<D>::Zero();  // [m]
@@ -40,12 +39,15 @@ struct LevelExchangeCounts {
   long erased = 0;
   double spawned_mass = 0;  // [kg] (kg/m in 2D)
   double erased_mass = 0;   // [kg]
+  long filled = 0;          // particles added to the band's outer layer where it ran short
+  double filled_mass = 0;   // [kg]
   double seconds = 0;       // wall time of the exchanges and the band's sampling [s]
 };
 
 // One step of the pair: the coarse level takes its own CFL step to t^{n+1}; the fine level
 // steps to the same time (its own, smaller steps: multi-rate), its band particles taking the
-// coarse field at t^{n+1} after each of its steps; then the exchange, a conveyor belt as in
+// coarse field's velocity and density at t^{n+1} after each of its steps (they are integrated
+// as any other fine particle in between); then the exchange, a conveyor belt as in
 // open boundaries (Tafuni et al. 2018, CMAME 342):
 //   1. a band particle that has entered B since the last exchange leaves a copy `band` behind
 //      it (across the face it came through, so at the band's outer edge), with its mass and the
@@ -57,9 +59,12 @@ struct LevelExchangeCounts {
 //      if it is still in the band): flow that reverses at the face (waves, jitter at rest)
 //      creates nothing;
 //   3. fine particles that have left the band outwards (half a fine dp beyond its edge) are
-//      erased;
-//   4. coarse fluid particles deeper than coarse_margin inside B take the fine field, and keep
-//      that velocity and density through the next coarse step (their rates zeroed).
+//      erased, and fine lattice points of the band's outer half with no fine particle within
+//      0.95 fine dp, under the coarse surface, get one (the copies of step 1 are not made where
+//      the band has not moved as the conveyor assumes, so the band would run short);
+//   4. coarse fluid particles deeper than coarse_margin inside B take the fine field (and are
+//      integrated by the coarse level as any other particle until the next exchange, so that
+//      its pressure keeps them ordered and its walls stop them).
 // The fields are linearly corrected interpolations (FieldSampler::corrected_velocity_and_pressure:
 // exact for linear fields, so the normal velocity falls towards a bed) of velocity and of
 // p - rho0 g.x (the hydrostatic part taken out and added back at the target point, so a
@@ -85,24 +90,26 @@ class TwoLevelFluid {
   const RefinementBox<D>& box() const { return box_; }
   const LevelExchangeCounts& counts() const { return counts_; }
 
+  enum class Region : std::uint8_t { Active, Band, Gone };  // of a fine particle
+  Region region_of(const Vec<D>& x) const;
   // Where each level is the solution: inside B the fine level, outside it the coarse one.
   bool in_box(const Vec<D>& x) const;
   // Inside B widened by the band along the interface axes (the fine level's extent).
   bool in_fine_extent(const Vec<D>& x) const;
-  // In the fine level's passive band (inside its extent, outside B).
-  bool in_band(const Vec<D>& x) const { return in_fine_extent(x) && !in_box(x); }
+  // In the fine level's passive band: outside B, inside its extent or less than half a fine dp
+  // beyond it (where a particle leaving the band is erased at the next exchange).
+  bool in_band(const Vec<D>& x) const { return region_of(x) == Region::Band; }
   // A coarse particle that takes the fine field (deeper than coarse_margin inside B).
   bool coarse_is_passive(const Vec<D>& x) const;
 
   class Band;  // the fine level's StepModifier that imposes the coarse field on the band
-  class Core;  // the coarse level's StepModifier that holds the passive core's state
 
  private:
-  enum class Region : std::uint8_t { Active, Band, Gone };
-  Region region_of(const Vec<D>& x) const;
   void record_regions();  // region_ of every fine fluid particle now
   void catch_up_fine();
   void exchange();
+  void place_fill_points();
+  void fill_outer_layer();
   void impose_fine_on_coarse();
 
   Simulation<D> coarse_;
@@ -112,6 +119,7 @@ class TwoLevelFluid {
   LevelExchangeCounts counts_;
   std::vector<Region> region_;                           // by fine id, at the last exchange
   std::unordered_map<std::int64_t, std::int64_t> twin_;  // fine id -> id of its copy
+  std::vector<Vec<D>> fill_points_;                      // fine lattice of the band's outer layer
 };
 
 // The fine level of a box over its flat bed (z = box.lo's), for a scene whose water is at rest

@@ -140,11 +140,6 @@ void Simulation<D>::evaluate(Real t) {
     apply_sps(p_, grid_, model_, sps_, rates_);
   }
   interactions_ += rates_.interactions;
-  if (!modifiers_.empty()) {
-    const ScopedStage timed(times_, Stage::Modifiers);
-    for (auto& modifier : modifiers_)
-      modifier->after_rates(t, p_, rates_);
-  }
   const ScopedStage timed(times_, Stage::Guards);
   check_rates(p_, rates_, StepContext{t, steps_, steps_ > 0 ? &dt_ : nullptr, true});
 }

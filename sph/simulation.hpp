@@ -53,9 +53,6 @@ class StepModifier {
  public:
   virtual ~StepModifier() = default;
   virtual void before_step(Real /*t*/, const ParticleSet<D>& /*p*/) {}
-  // After each evaluation of the rates (twice per symplectic step), before the time step is
-  // chosen from them: may change the rates of fluid particles whose state it imposes.
-  virtual void after_rates(Real /*t*/, const ParticleSet<D>& /*p*/, Rates<D>& /*r*/) {}
   virtual void after_step(Real t_new, Real dt, ParticleSet<D>& p) = 0;
 };
 

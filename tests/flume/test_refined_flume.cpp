@@ -44,10 +44,10 @@ TEST(RefinedFlume, ValidationWaveCrossesARefinementBoxUnchanged) {
   const FlumeRecord refined = run_flume<2>(c);
   std::printf(
       "flume: %zu particles, %ld steps, %.1f s wall; refined: %zu particles, %ld coarse "
-      "and %ld fine steps, %.1f s wall (exchanges %.1f s; spawned %ld, erased %ld)\n",
+      "and %ld fine steps, %.1f s wall (exchanges %.1f s; spawned %ld, filled %ld, erased %ld)\n",
       plain.particles, plain.steps, plain.wall_s, refined.particles, refined.steps,
       refined.fine_steps, refined.wall_s, refined.exchange.seconds, refined.exchange.spawned,
-      refined.exchange.erased);
+      refined.exchange.filled, refined.exchange.erased);
   ASSERT_EQ(plain.t.size(), refined.t.size());
 
   const double omega = kWave.omega();

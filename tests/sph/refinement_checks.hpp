@@ -76,9 +76,10 @@ void still_water_two_levels(const Vec<D>& extent, Real depth, const RefinementBo
   const std::size_t fine_fluid = two.fine().particles().count(ParticleKind::Fluid);
   std::printf(
       "%dD t = %.3f s, %ld coarse steps, %ld fine steps; max |v| coarse %.4f, fine %.4f "
-      "m/s (limit %.4f); fine fluid %zu -> %zu, spawned %ld, erased %ld; exchanges %.1f s\n",
+      "m/s (limit %.4f); fine fluid %zu -> %zu, spawned %ld, filled %ld, erased %ld; exchanges "
+      "%.1f s\n",
       D, two.time(), two.coarse().steps(), two.fine().steps(), max_coarse, max_fine, speed_limit,
-      fine_fluid0, fine_fluid, c.spawned, c.erased, c.seconds);
+      fine_fluid0, fine_fluid, c.spawned, c.filled, c.erased, c.seconds);
   EXPECT_LT(max_coarse, speed_limit);
   EXPECT_LT(max_fine, speed_limit);
   EXPECT_EQ(two.coarse().total_mass(), coarse_mass);

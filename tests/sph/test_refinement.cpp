@@ -67,8 +67,8 @@ TEST(Refinement, UniformCurrentCrossesTheBoxWithItsVelocityAndMassFlux) {
     return Simulation<2>(std::move(p), o, dom);
   };
   RefinementBox<2> box;
-  box.lo = Vec<2>(0.2, -1);
-  box.hi = Vec<2>(0.6, 1);
+  box.lo = Vec<2>(0.2, 0);
+  box.hi = Vec<2>(0.6, height);  // the whole periodic height
   box.interface = {true, false};
   box.band = 0.04;
   box.coarse_margin = 0.06;
@@ -107,6 +107,7 @@ TEST(Refinement, UniformCurrentCrossesTheBoxWithItsVelocityAndMassFlux) {
   EXPECT_NEAR(static_cast<double>(fine), static_cast<double>(fine0), row);
   EXPECT_NEAR(c.spawned_mass, flux_mass, 1e-9 * flux_mass);
   EXPECT_NEAR(c.erased_mass, flux_mass, row * two.fine().particles().mass[0]);
+  EXPECT_EQ(c.filled, 0);  // the conveyor alone carries a rigid translation
   EXPECT_NEAR(two.fine().total_mass(), fine_mass0 + c.spawned_mass - c.erased_mass,
               1e-12 * fine_mass0);
 }
