@@ -38,12 +38,13 @@ Real sampled_pressure(const Simulation<D>& sim, const Vec<D>& x, Keep keep) {
 // Still water in a tank with a full-depth fine box: after t_end, the active particles of both
 // levels are slower than 1 % of sqrt(g depth), the coarse mass is unchanged, the fine level
 // holds its particles to 1 %, and the gauges (x, z pairs on the tank's centre line) read the
-// hydrostatic pressure within 1 % of rho0 g depth and the uniform run of their level within
-// 0.5 % of it.
+// hydrostatic pressure within 1 % of rho0 g depth and (with compare_uniform) the uniform run of
+// their level within 0.5 % of it.
 template <int D>
 void still_water_two_levels(const Vec<D>& extent, Real depth, const RefinementBox<D>& box, Real dpc,
                             Real dpf, Real t_end,
-                            const std::vector<std::pair<Real, Real>>& gauges) {
+                            const std::vector<std::pair<Real, Real>>& gauges,
+                            bool compare_uniform = true) {
   FluidOptions<D> opt;
   opt.dp = dpc;
   FluidOptions<D> fopt = opt;
@@ -56,9 +57,11 @@ void still_water_two_levels(const Vec<D>& extent, Real depth, const RefinementBo
   const std::size_t fine_fluid0 = two.fine().particles().count(ParticleKind::Fluid);
   two.advance_to(t_end);
   auto uniform_coarse = open_tank<D>(extent, depth, opt);
-  uniform_coarse.advance_to(t_end);
   auto uniform_fine = open_tank<D>(extent, depth, fopt);
-  uniform_fine.advance_to(t_end);
+  if (compare_uniform) {
+    uniform_coarse.advance_to(t_end);
+    uniform_fine.advance_to(t_end);
+  }
 
   const Real speed_limit = 0.01 * std::sqrt(kG * depth);
   Real max_coarse = 0, max_fine = 0;
@@ -97,8 +100,10 @@ void still_water_two_levels(const Vec<D>& extent, Real depth, const RefinementBo
                                                    [&](const Vec<D>& y) { return two.in_box(y); })
                              : sampled_pressure<D>(two.coarse(), at,
                                                    [&](const Vec<D>& y) { return !two.in_box(y); });
-    const Real p_uniform =
-        sampled_pressure<D>(fine_zone ? uniform_fine : uniform_coarse, at, everywhere);
+    const Real p_uniform = compare_uniform ? sampled_pressure<D>(
+                                                 fine_zone ? uniform_fine : uniform_coarse, at,
+                                                 everywhere)
+                                           : p;
     const Real p_formula = rho0 * kG * (depth - z);
     std::printf(
         "  gauge x = %.2f z = %.2f (%s): p = %.1f Pa; formula %+.2f %%, uniform %+.2f %% "
@@ -106,7 +111,9 @@ void still_water_two_levels(const Vec<D>& extent, Real depth, const RefinementBo
         x, z, fine_zone ? "fine" : "coarse", p, 100.0 * (p - p_formula) / p_bed,
         100.0 * (p - p_uniform) / p_bed);
     EXPECT_NEAR(p, p_formula, 0.01 * p_bed) << "x = " << x << ", z = " << z;
-    EXPECT_NEAR(p, p_uniform, 0.005 * p_bed) << "x = " << x << ", z = " << z;
+    if (compare_uniform) {
+      EXPECT_NEAR(p, p_uniform, 0.005 * p_bed) << "x = " << x << ", z = " << z;
+    }
   }
 }
 

@@ -1,7 +1,9 @@
-// Two-level variable resolution in 3D (label validation, ~40 min on one core): still water in
-// a tank with a fine box in its middle, interfaces on both horizontal axes, for 5 s (the
-// issue's test): velocities under 1 % of sqrt(g h), hydrostatic pressure within 1 % at gauges
-// in both zones, the fine level's fluid held.
+// Two-level variable resolution in 3D (label validation): still water in a tank 0.6 x 0.4 m,
+// 0.3 m deep (dp 0.02 m) with a fine box 0.2 x 0.2 m (dp 0.01 m) in its middle, interfaces on
+// both horizontal axes, for 5 s (the test): velocities under 1 % of sqrt(g h),
+// hydrostatic pressure within 1 % of rho0 g h at gauges in both zones, the coarse mass
+// unchanged, the fine level's fluid held to 1 %. Not against the uniform fine tank (72 k
+// particles for 5 s: about 3 h on one core).
 #include "refinement_checks.hpp"
 
 namespace kelp::sph {
