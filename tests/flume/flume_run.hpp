@@ -63,6 +63,17 @@ struct FlumeRecord {
   sph::LevelExchangeCounts exchange;         // refined runs
 };
 
+// The CI-size 2D flume with the settings that keep the wave (xmlcases/flume2d_regular.xml).
+inline FlumeRunConfig wave_keeping_flume() {
+  FlumeRunConfig c;
+  c.dp = 0.025;
+  c.coefh = 1.2;
+  c.viscosity = sph::Viscosity::Laminar;
+  c.boundary = sph::BoundaryMethod::Mdbc;
+  c.scheme = sph::TimeScheme::Symplectic;
+  return c;
+}
+
 template <int D>
 FlumeRecord run_flume(const FlumeRunConfig& c) {
   const hydro::RegularPistonWavemaker wm(kHeight, kPeriod, kDepth, c.order, c.ramp_periods,

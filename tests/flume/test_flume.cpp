@@ -201,16 +201,6 @@ TEST(Flume, Validation2DReferenceWave) {
 // this test 154 s, H -1.7 %, T -0.08 %, crest / trough 52.1 / -36.4 mm (Stokes 53.2 / -36.8),
 // u1 -7.3 %, Kr 0.010. kelp run of xmlcases/flume2d_regular.xml (68 s): H -0.5 %
 // (docs/WAVES.md; DBC and Verlet: -9.1 %; coefh 1.0 as well: -16.5 %, both with Madsen's term).
-// The CI-size 2D flume with the settings that keep the wave (xmlcases/flume2d_regular.xml).
-FlumeRunConfig wave_keeping_flume() {
-  FlumeRunConfig c;
-  c.dp = 0.025;
-  c.coefh = 1.2;
-  c.viscosity = sph::Viscosity::Laminar;
-  c.boundary = sph::BoundaryMethod::Mdbc;
-  c.scheme = sph::TimeScheme::Symplectic;
-  return c;
-}
 
 TEST(Flume, Validation2DStemGaugeWithMdbcAndSymplectic) {
   FlumeRunConfig c = wave_keeping_flume();

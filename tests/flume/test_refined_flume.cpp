@@ -26,12 +26,7 @@ namespace {
 const hydro::StokesWave kWave(kHeight, kPeriod, kDepth);
 
 TEST(RefinedFlume, DISABLED_ValidationWaveCrossesARefinementBoxUnchanged) {
-  FlumeRunConfig c;
-  c.dp = 0.025;
-  c.coefh = 1.2;
-  c.viscosity = sph::Viscosity::Laminar;
-  c.boundary = sph::BoundaryMethod::Mdbc;
-  c.scheme = sph::TimeScheme::Symplectic;
+  FlumeRunConfig c = wave_keeping_flume();
   const double x_front = 0.5, x_front2 = 0.5 + 0.25 * kWave.wavelength(), x_in = 1.3,
                x_behind = 2.28;
   c.gauges_x = {x_front, x_front2, x_in, x_behind};
