@@ -232,15 +232,6 @@ bool TwoLevelFluid<D>::in_box(const Vec<D>& x) const {
 }
 
 template <int D>
-bool TwoLevelFluid<D>::in_fine_extent(const Vec<D>& x) const {
-  for (int k = 0; k < D; ++k) {
-    if (box_.interface[k] && (x[k] < box_.lo[k] - box_.band || x[k] > box_.hi[k] + box_.band))
-      return false;
-  }
-  return true;
-}
-
-template <int D>
 bool TwoLevelFluid<D>::coarse_is_passive(const Vec<D>& x) const {
   const Real m = box_.coarse_margin;
   for (int k = 0; k < D; ++k) {

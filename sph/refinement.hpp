@@ -94,8 +94,6 @@ class TwoLevelFluid {
   Region region_of(const Vec<D>& x) const;
   // Where each level is the solution: inside B the fine level, outside it the coarse one.
   bool in_box(const Vec<D>& x) const;
-  // Inside B widened by the band along the interface axes (the fine level's extent).
-  bool in_fine_extent(const Vec<D>& x) const;
   // In the fine level's passive band: outside B, inside its extent or less than half a fine dp
   // beyond it (where a particle leaving the band is erased at the next exchange).
   bool in_band(const Vec<D>& x) const { return region_of(x) == Region::Band; }
